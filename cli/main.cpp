@@ -1,0 +1,359 @@
+// gapless: the command-line tool over the core (info, fill, evaluate).
+// Exit codes: 0 ok, 1 bad input (unreadable or malformed file, write failure),
+// 2 bad usage or options, 3 fill finished but some gaps were left unfilled.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "evaluate.h"
+#include "fill.h"
+#include "gaps.h"
+#include "io.h"
+
+namespace {
+
+using namespace gapless;
+
+constexpr int kOk = 0, kBadInput = 1, kUsage = 2, kUnfilled = 3;
+
+const char* kUsageText =
+    "usage:\n"
+    "  gapless info FILE [--json]\n"
+    "  gapless fill FILE -o OUT [fill options] [--report REPORT.json]\n"
+    "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
+    "fill options:\n"
+    "  --method pca|pca2013|linear|spline   (default pca)\n"
+    "  --strategy r1|r2                     (pca; default r2)\n"
+    "  --near A,B  --second C,D             (pca2013 neighbours: weights 10 and 5)\n"
+    "  --sigma MM                           (pca distance weight scale; default 200 mm)\n"
+    "  --gapped-weight W                    (pca weight on the gapped marker; default 0.02)\n"
+    "  --distal-threshold X                 (pca r2; default 0.5)\n"
+    "  --min-cum-sv X                       (pca: singular-value share kept; default 0.99)\n"
+    "  --pcs N                              (pca2013: PCs kept; default 40)\n"
+    "  --basis reference|invariant          (pca change of basis; default reference)\n"
+    "  --signs maxabs|aligned               (PC sign convention; default maxabs)\n";
+
+struct UsageError {
+  std::string message;
+};
+
+int fail(int code, const std::string& message) {
+  std::cerr << "gapless: " << message << "\n";
+  return code;
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+double parse_number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') throw UsageError{flag + " expects a number, got '" + text + "'"};
+  return v;
+}
+
+// Command line: positional arguments and --flag value pairs.
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> flags;
+  bool has(const std::string& f) const { return flags.count(f) != 0; }
+  std::string get(const std::string& f) const {
+    auto it = flags.find(f);
+    return it == flags.end() ? "" : it->second;
+  }
+};
+
+Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
+                const std::vector<std::string>& valued) {
+  Args a;
+  for (int i = 2; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-') {
+      bool is_switch = false, is_valued = false;
+      for (auto& w : switches) is_switch |= w == s;
+      for (auto& w : valued) is_valued |= w == s;
+      if (is_switch) {
+        a.flags[s] = "1";
+      } else if (is_valued) {
+        if (i + 1 >= argc) throw UsageError{s + " needs a value"};
+        a.flags[s] = argv[++i];
+      } else {
+        throw UsageError{"unknown option " + s};
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+const std::vector<std::string> kFillFlags = {
+    "--method", "--strategy", "--near", "--second", "--sigma", "--gapped-weight",
+    "--distal-threshold", "--min-cum-sv", "--pcs", "--basis", "--signs"};
+
+FillOptions fill_options(const Args& a) {
+  FillOptions o;
+  if (a.has("--method") && !parse_method(a.get("--method"), &o.method))
+    throw UsageError{"unknown method '" + a.get("--method") + "' (pca, pca2013, linear, spline)"};
+  if (a.has("--strategy")) {
+    const std::string s = a.get("--strategy");
+    if (s == "r1" || s == "R1") o.strategy = Strategy::R1;
+    else if (s == "r2" || s == "R2") o.strategy = Strategy::R2;
+    else throw UsageError{"unknown strategy '" + s + "' (r1, r2)"};
+  }
+  if (a.has("--basis")) {
+    const std::string s = a.get("--basis");
+    if (s == "reference") o.basis = Basis::Reference;
+    else if (s == "invariant") o.basis = Basis::SignInvariant;
+    else throw UsageError{"unknown basis '" + s + "' (reference, invariant)"};
+  }
+  if (a.has("--signs")) {
+    const std::string s = a.get("--signs");
+    if (s == "maxabs") o.signs = Signs::MaxAbsPositive;
+    else if (s == "aligned") o.signs = Signs::Aligned;
+    else throw UsageError{"unknown sign convention '" + s + "' (maxabs, aligned)"};
+  }
+  o.near = split_list(a.get("--near"));
+  o.second = split_list(a.get("--second"));
+  if ((!o.near.empty() || !o.second.empty()) && o.method != Method::Pca2013)
+    throw UsageError{"--near/--second apply to --method pca2013 only"};
+  if (a.has("--sigma")) o.sigma_mm = parse_number("--sigma", a.get("--sigma"));
+  if (a.has("--gapped-weight"))
+    o.gapped_weight = parse_number("--gapped-weight", a.get("--gapped-weight"));
+  if (a.has("--distal-threshold"))
+    o.distal_threshold = parse_number("--distal-threshold", a.get("--distal-threshold"));
+  if (a.has("--min-cum-sv")) o.min_cum_sv = parse_number("--min-cum-sv", a.get("--min-cum-sv"));
+  if (a.has("--pcs")) {
+    const double n = parse_number("--pcs", a.get("--pcs"));
+    if (n < 1 || n != static_cast<int>(n)) throw UsageError{"--pcs expects a whole number >= 1"};
+    o.num_pcs = static_cast<int>(n);
+  }
+  return o;
+}
+
+bool read_input(const std::string& path, Trial* trial, int* code) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *code = fail(kBadInput, path + ": cannot open file");
+    return false;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  Result<Trial> r = read_trial(ss.str());
+  if (!r) {
+    *code = fail(kBadInput, path + ": " + r.error());
+    return false;
+  }
+  *trial = std::move(*r);
+  for (const std::string& w : trial->warnings) std::cerr << "gapless: warning: " << path << ": " << w << "\n";
+  return true;
+}
+
+// Writes to a temporary file beside `path`, then renames it over `path`, so a
+// failed run never leaves a half-written file over a good one.
+bool write_atomically(const std::string& path, const std::string& data, std::string* error) {
+  const std::string tmp = path + ".gapless-tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      *error = path + ": cannot write (" + tmp + ")";
+      return false;
+    }
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      *error = path + ": write failed";
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    *error = path + ": cannot replace file";
+    return false;
+  }
+  return true;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += static_cast<char>(c);
+    else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else out += static_cast<char>(c);
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+int cmd_info(int argc, char** argv) {
+  Args a = parse_args(argc, argv, {"--json"}, {});
+  if (a.positional.size() != 1) throw UsageError{"info takes one FILE"};
+  Trial t;
+  int code = 0;
+  if (!read_input(a.positional[0], &t, &code)) return code;
+  const std::vector<Gap> gaps = find_gaps(t);
+  const double missing = missing_fraction(t);
+  if (a.has("--json")) {
+    std::ostringstream o;
+    o << "{\"markers\":[";
+    for (size_t i = 0; i < t.markers.size(); ++i) o << (i ? "," : "") << json_string(t.markers[i]);
+    o << "],\"frames\":" << t.num_frames() << ",\"rate\":" << json_number(t.rate)
+      << ",\"units\":" << json_string(t.units) << ",\"missing_fraction\":" << json_number(missing)
+      << ",\"gaps\":[";
+    for (size_t i = 0; i < gaps.size(); ++i)
+      o << (i ? "," : "") << "{\"marker\":" << json_string(t.markers[gaps[i].marker])
+        << ",\"start\":" << gaps[i].start << ",\"end\":" << gaps[i].end << "}";
+    o << "]}\n";
+    std::cout << o.str();
+    return kOk;
+  }
+  std::printf("markers  %zu\nframes   %zu\nrate     %g Hz\nunits    %s\nmissing  %.2f %%\ngaps     %zu\n",
+              t.num_markers(), t.num_frames(), t.rate, t.units.c_str(), 100 * missing, gaps.size());
+  if (!gaps.empty()) std::printf("\n%-24s %8s %8s %8s  %s\n", "marker", "start", "end", "length", "edge");
+  for (const Gap& g : gaps)
+    std::printf("%-24s %8d %8d %8d  %s\n", t.markers[g.marker].c_str(), g.start, g.end, g.length(),
+                g.at_start && g.at_end ? "whole trial" : g.at_start ? "start" : g.at_end ? "end" : "");
+  return kOk;
+}
+
+std::string report_json(const Trial& t, const FillReport& r, const FillOptions& o) {
+  std::ostringstream s;
+  s << "{\"method\":" << json_string(method_name(o.method)) << ",\"gaps\":[";
+  for (size_t i = 0; i < r.gaps.size(); ++i) {
+    const GapResult& g = r.gaps[i];
+    s << (i ? "," : "") << "{\"marker\":" << json_string(t.markers[g.gap.marker])
+      << ",\"start\":" << g.gap.start << ",\"end\":" << g.gap.end
+      << ",\"length\":" << g.gap.length() << ",\"method\":" << json_string(method_name(g.method))
+      << ",\"status\":" << json_string(g.filled ? "filled" : g.reason) << "}";
+  }
+  s << "],\"warnings\":[";
+  for (size_t i = 0; i < r.warnings.size(); ++i) s << (i ? "," : "") << json_string(r.warnings[i]);
+  s << "]}\n";
+  return s.str();
+}
+
+int cmd_fill(int argc, char** argv) {
+  std::vector<std::string> valued = kFillFlags;
+  valued.push_back("-o");
+  valued.push_back("--report");
+  Args a = parse_args(argc, argv, {}, valued);
+  if (a.positional.size() != 1) throw UsageError{"fill takes one FILE"};
+  if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
+  const FillOptions opt = fill_options(a);
+  Trial t;
+  int code = 0;
+  if (!read_input(a.positional[0], &t, &code)) return code;
+  Result<FillReport> r = fill(t, opt);
+  if (!r) return fail(kUsage, r.error());
+  for (const std::string& w : r->warnings) std::cerr << "gapless: warning: " << w << "\n";
+  Result<std::string> out = write_trial(t);
+  if (!out) return fail(kBadInput, out.error());
+  std::string error;
+  if (!write_atomically(a.get("-o"), *out, &error)) return fail(kBadInput, error);
+  if (a.has("--report") && !write_atomically(a.get("--report"), report_json(t, *r, opt), &error))
+    return fail(kBadInput, error);
+  std::printf("%-24s %8s %8s %8s  %-8s %s\n", "marker", "start", "end", "length", "method", "status");
+  for (const GapResult& g : r->gaps)
+    std::printf("%-24s %8d %8d %8d  %-8s %s\n", t.markers[g.gap.marker].c_str(), g.gap.start,
+                g.gap.end, g.gap.length(), method_name(g.method), g.filled ? "filled" : g.reason.c_str());
+  std::printf("%d of %zu gaps filled\n", r->filled_count(), r->gaps.size());
+  return r->unfilled_count() > 0 ? kUnfilled : kOk;
+}
+
+int cmd_evaluate(int argc, char** argv) {
+  std::vector<std::string> valued = kFillFlags;
+  valued.push_back("--marker");
+  valued.push_back("--keep-frames");
+  Args a = parse_args(argc, argv, {"--json"}, valued);
+  if (a.positional.size() != 1) throw UsageError{"evaluate takes one FILE"};
+  if (!a.has("--marker") || !a.has("--keep-frames"))
+    throw UsageError{"evaluate needs --marker NAME and --keep-frames N"};
+  const double keep = parse_number("--keep-frames", a.get("--keep-frames"));
+  if (keep != static_cast<int>(keep)) throw UsageError{"--keep-frames expects a whole number"};
+  const FillOptions opt = fill_options(a);
+  Trial t;
+  int code = 0;
+  if (!read_input(a.positional[0], &t, &code)) return code;
+  Result<Evaluation> ev = evaluate_deletion(t, a.get("--marker"), static_cast<int>(keep), opt);
+  if (!ev) return fail(kUsage, ev.error());
+  const char* axes = "XYZ";
+  if (a.has("--json")) {
+    std::ostringstream s;
+    s << "{\"marker\":" << json_string(a.get("--marker")) << ",\"keep_frames\":" << keep
+      << ",\"method\":" << json_string(method_name(opt.method)) << ",\"compared\":" << ev->compared
+      << ",\"unfilled\":" << ev->unfilled << ",\"mean_abs\":[";
+    for (int i = 0; i < 3; ++i) s << (i ? "," : "") << json_number(ev->mean_abs[i]);
+    s << "],\"max_abs\":[";
+    for (int i = 0; i < 3; ++i) s << (i ? "," : "") << json_number(ev->max_abs[i]);
+    s << "],\"rom\":[";
+    for (int i = 0; i < 3; ++i) s << (i ? "," : "") << json_number(ev->rom[i]);
+    s << "],\"mean_euclidean\":" << json_number(ev->mean_euclid)
+      << ",\"max_euclidean\":" << json_number(ev->max_euclid) << "}\n";
+    std::cout << s.str();
+  } else {
+    std::printf("marker %s deleted in frames %d..%zu (%d frames), method %s\n",
+                a.get("--marker").c_str(), static_cast<int>(keep), t.num_frames() - 1,
+                ev->compared + ev->unfilled, method_name(opt.method));
+    std::printf("%-5s %12s %10s %12s %10s\n", "axis", "mean abs", "% ROM", "max abs", "% ROM");
+    for (int i = 0; i < 3; ++i) {
+      const double rom = ev->rom[i] > 0 ? ev->rom[i] : 1;
+      std::printf("%-5c %9.3f %-2s %9.2f %9.3f %-2s %9.2f\n", axes[i], ev->mean_abs[i],
+                  t.units.c_str(), 100 * ev->mean_abs[i] / rom, ev->max_abs[i], t.units.c_str(),
+                  100 * ev->max_abs[i] / rom);
+    }
+    std::printf("euclidean distance: mean %.3f %s, max %.3f %s\n", ev->mean_euclid,
+                t.units.c_str(), ev->max_euclid, t.units.c_str());
+  }
+  if (ev->unfilled > 0) {
+    for (const GapResult& g : ev->report.gaps)
+      if (!g.filled) std::cerr << "gapless: " << t.markers[g.gap.marker] << ": " << g.reason << "\n";
+    return kUnfilled;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsageText;
+    return kUsage;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "info") return cmd_info(argc, argv);
+    if (cmd == "fill") return cmd_fill(argc, argv);
+    if (cmd == "evaluate") return cmd_evaluate(argc, argv);
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsageText;
+      return kOk;
+    }
+    throw UsageError{"unknown command '" + cmd + "'"};
+  } catch (const UsageError& e) {
+    std::cerr << "gapless: " << e.message << "\n" << kUsageText;
+    return kUsage;
+  } catch (const std::bad_alloc&) {
+    return fail(kBadInput, "out of memory");
+  }
+}

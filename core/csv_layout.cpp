@@ -1,0 +1,208 @@
+#include "csv_layout.h"
+
+#include <algorithm>
+
+#include "text_util.h"
+
+namespace gapless::csv {
+
+namespace {
+
+std::string_view unquote(std::string_view s) {
+  s = text::trim(s);
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  return text::trim(s);
+}
+
+char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+bool starts_with_ci(std::string_view s, std::string_view prefix) {
+  return s.size() >= prefix.size() && text::iequals(s.substr(0, prefix.size()), prefix);
+}
+
+// A data row rather than a header: most non-empty cells are numbers or NaN.
+// (A row with one typo is still data, so its error names the bad cell.)
+bool looks_numeric(std::string_view line, char delimiter, std::vector<std::string_view>& cells) {
+  text::split_cells(line, delimiter, cells);
+  std::size_t numbers = 0, others = 0;
+  for (std::string_view c : cells) {
+    double v = 0;
+    switch (text::parse_cell(c, &v)) {
+      case text::CellKind::Number:
+        ++numbers;
+        break;
+      case text::CellKind::Missing:
+        if (!text::trim(c).empty()) ++numbers;
+        break;
+      case text::CellKind::Invalid:
+        ++others;
+        break;
+    }
+  }
+  return numbers > others;
+}
+
+// "X", "Y", "Z", optionally numbered ("X1"): axis index 0..2, or -1.
+int axis_label(std::string_view s) {
+  s = unquote(s);
+  if (s.empty()) return -1;
+  const char a = lower(s[0]);
+  if (a != 'x' && a != 'y' && a != 'z') return -1;
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s[i] < '0' || s[i] > '9') return -1;
+  return a - 'x';
+}
+
+// "LASI_X" (or "LASI.X", "LASI:X", "LASI X", "LASI-X"): axis 0..2 and base, or -1.
+int axis_suffix(std::string_view s, std::string_view* base) {
+  s = unquote(s);
+  if (s.size() < 3) return -1;
+  const char a = lower(s.back());
+  const char sep = s[s.size() - 2];
+  if ((a != 'x' && a != 'y' && a != 'z') ||
+      (sep != '_' && sep != '.' && sep != ':' && sep != ' ' && sep != '-'))
+    return -1;
+  *base = text::trim(s.substr(0, s.size() - 2));
+  return a - 'x';
+}
+
+void label_leading(Layout& layout, int column, std::string_view label) {
+  label = unquote(label);
+  if (layout.frame_column < 0 && starts_with_ci(label, "frame")) layout.frame_column = column;
+  if (layout.time_column < 0 && (starts_with_ci(label, "time") || text::iequals(label, "t")))
+    layout.time_column = column;
+}
+
+bool is_unit(std::string_view s) {
+  s = unquote(s);
+  return text::iequals(s, "mm") || text::iequals(s, "cm") || text::iequals(s, "m");
+}
+
+// A row of units ("mm") over the coordinate columns, as Vicon writes.
+bool units_row(std::string_view line, char delimiter, Layout& layout,
+               std::vector<std::string_view>& cells) {
+  text::split_cells(line, delimiter, cells);
+  std::string_view unit;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (unquote(cells[c]).empty()) continue;
+    if (!is_unit(cells[c])) return false;
+    if (unit.empty()) unit = unquote(cells[c]);
+  }
+  if (unit.empty()) return false;
+  layout.units = std::string(unit);
+  return true;
+}
+
+// One header row of "<name>_X,<name>_Y,<name>_Z" columns.
+Result<Layout> suffix_layout(const std::vector<std::string_view>& cells, std::size_t line) {
+  Layout layout;
+  layout.width = cells.size();
+  std::string_view base;
+  std::size_t first = 0;
+  while (first < cells.size() && axis_suffix(cells[first], &base) < 0) ++first;
+  layout.first_coord_column = static_cast<int>(first);
+  for (std::size_t c = 0; c < first; ++c) label_leading(layout, static_cast<int>(c), cells[c]);
+  std::size_t c = first;
+  for (; c + 2 < cells.size(); c += 3) {
+    std::string_view bx, by, bz;
+    if (axis_suffix(cells[c], &bx) != 0 || axis_suffix(cells[c + 1], &by) != 1 ||
+        axis_suffix(cells[c + 2], &bz) != 2 || bx != by || bx != bz)
+      break;
+    layout.names.emplace_back(bx);
+  }
+  for (std::size_t k = c; k < cells.size(); ++k)
+    if (axis_suffix(cells[k], &base) >= 0)
+      return make_error(text::cell_error(line + 1, k + 1, unquote(cells[k]),
+                                         "is not part of an X,Y,Z column triplet of one marker"));
+  return layout;
+}
+
+// A names row ("LASI,,,RASI,,,") over an axis row ("X,Y,Z,X,Y,Z").
+Result<Layout> names_axis_layout(const std::vector<std::string_view>& names,
+                                 const std::vector<std::string_view>& axes, std::size_t line) {
+  Layout layout;
+  layout.width = std::max(names.size(), axes.size());
+  std::size_t first = 0;
+  while (first < axes.size() && axis_label(axes[first]) != 0) ++first;
+  if (first == axes.size())
+    return make_error("line " + std::to_string(line + 2) +
+                      ": expected an X/Y/Z row under the marker names (or names like LASI_X)");
+  layout.first_coord_column = static_cast<int>(first);
+  for (std::size_t c = 0; c < first; ++c) {
+    label_leading(layout, static_cast<int>(c), c < names.size() ? names[c] : "");
+    label_leading(layout, static_cast<int>(c), axes[c]);
+  }
+  for (std::size_t c = first; c + 2 < axes.size(); c += 3) {
+    if (axis_label(axes[c]) != 0 || axis_label(axes[c + 1]) != 1 || axis_label(axes[c + 2]) != 2)
+      break;
+    layout.names.emplace_back(c < names.size() ? unquote(names[c]) : "");
+  }
+  return layout;
+}
+
+}  // namespace
+
+Result<Layout> find_layout(const std::vector<std::string_view>& lines, char delimiter) {
+  std::vector<std::string_view> cells, axes;
+  std::size_t i = 0;
+  while (i < lines.size() && text::is_blank(lines[i], delimiter)) ++i;
+  if (i == lines.size()) return make_error("empty file");
+  if (looks_numeric(lines[i], delimiter, cells)) {
+    Layout layout;  // headerless
+    layout.data_begin = i;
+    return layout;
+  }
+
+  // Vicon Nexus: section titles alone on a line; the markers are in
+  // "Trajectories" (a "Devices" section may come first).
+  text::split_cells(lines[i], delimiter, cells);
+  bool lone_title = !unquote(cells[0]).empty();
+  for (std::size_t c = 1; c < cells.size(); ++c) lone_title = lone_title && unquote(cells[c]).empty();
+  double rate = 0;
+  if (lone_title) {
+    const std::string title(unquote(cells[0]));
+    std::size_t t = i;
+    for (; t < lines.size(); ++t) {
+      text::split_cells(lines[t], delimiter, cells);
+      if (text::iequals(unquote(cells[0]), "Trajectories")) break;
+    }
+    if (t == lines.size())
+      return make_error("line " + std::to_string(i + 1) + ": '" + title +
+                        "' section found but no 'Trajectories' section (Vicon export without "
+                        "marker trajectories?)");
+    if (t + 3 >= lines.size())
+      return make_error("line " + std::to_string(t + 1) +
+                        ": the Trajectories section ends before its rate, names and X/Y/Z rows");
+    text::split_cells(lines[t + 1], delimiter, cells);
+    if (!text::parse_number(unquote(cells[0]), &rate) || rate <= 0)
+      return make_error(text::cell_error(t + 2, 1, cells[0], "is not a sampling rate"));
+    i = t + 2;
+  }
+
+  text::split_cells(lines[i], delimiter, cells);
+  Result<Layout> found = make_error("");
+  std::string_view base;
+  std::size_t suffixed = 0;
+  for (std::string_view c : cells) suffixed += axis_suffix(c, &base) >= 0 ? 1 : 0;
+  std::size_t next = i + 1;
+  if (suffixed >= 3 && !lone_title) {
+    found = suffix_layout(cells, i);
+  } else {
+    if (next >= lines.size())
+      return make_error("line " + std::to_string(i + 2) +
+                        ": expected an X/Y/Z row under the marker names (or names like LASI_X)");
+    text::split_cells(lines[next], delimiter, axes);
+    found = names_axis_layout(cells, axes, i);
+    ++next;
+  }
+  if (!found) return found;
+  Layout& layout = *found;
+  if (layout.names.empty())
+    return make_error("line " + std::to_string(i + 1) + ": no marker columns in the header");
+  if (next < lines.size() && units_row(lines[next], delimiter, layout, cells)) ++next;
+  layout.rate = rate;
+  layout.data_begin = next;
+  return found;
+}
+
+}  // namespace gapless::csv

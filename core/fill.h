@@ -1,0 +1,79 @@
+// Gap filling: PCA (Gløersen & Federolf 2016), the original PCA of Federolf
+// (2013), and linear / cubic-spline interpolation.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gaps.h"
+#include "result.h"
+#include "trial.h"
+
+namespace gapless {
+
+enum class Method { Pca, Pca2013, Linear, Spline };
+enum class Strategy { R1, R2 };
+
+// How the zeros-basis scores are carried into the no-gaps basis.
+//  Reference:     T = PC_no-gaps' * PC_zeros, R = M_zeros PC_zeros T PC_no-gaps'
+//                 (the published code; depends on the PC vectors' signs, so
+//                 Gapless fixes them, see `pca.cpp`).
+//  SignInvariant: T = PC_zeros' * PC_no-gaps (the change of basis proper).
+enum class Basis { Reference, SignInvariant };
+
+// How PC-vector signs are fixed before the sign-dependent Reference product.
+//  MaxAbsPositive (default): every PC vector's largest-magnitude component is
+//    positive (ties: the first such component).
+//  Aligned: PC_no-gaps as MaxAbsPositive; each PC_zeros vector then takes the
+//    sign that makes its dot product with the PC_no-gaps vector of the same
+//    rank non-negative (T's diagonal >= 0).
+enum class Signs { MaxAbsPositive, Aligned };
+
+struct FillOptions {
+  Method method = Method::Pca;
+  Strategy strategy = Strategy::R2;
+  Basis basis = Basis::Reference;
+  Signs signs = Signs::MaxAbsPositive;
+  double sigma_mm = 200.0;        // weight scale, in mm (converted to file units)
+  double gapped_weight = 0.02;    // weight on the gapped marker itself
+  double distal_threshold = 0.5;  // R2: relative to mean distance to all markers
+  double min_cum_sv = 0.99;       // cumulative singular-value share to keep
+  // pca2013 only:
+  std::vector<std::string> near;    // nearest neighbours (weight near_weight)
+  std::vector<std::string> second;  // second-nearest (weight second_weight)
+  double near_weight = 10.0;
+  double second_weight = 5.0;
+  int num_pcs = 40;  // pca2013: PCs kept (capped at columns - 3)
+};
+
+struct GapResult {
+  Gap gap;
+  Method method = Method::Pca;
+  bool filled = false;
+  std::string reason;  // why not filled (empty when filled)
+};
+
+struct FillReport {
+  std::vector<GapResult> gaps;
+  std::vector<std::string> warnings;
+  int pcs_used = 0;  // last PCA's number of PCs (diagnostic)
+  int filled_count() const;
+  int unfilled_count() const;
+};
+
+// Called once per gapped marker done: (done, total, marker name).
+using ProgressFn = std::function<void(int, int, const std::string&)>;
+
+// Fills the gaps of `trial` in place. Only missing samples are written;
+// every measured sample stays bit-identical. Gaps that cannot be filled stay
+// NaN and carry a reason in the report. Errors are for bad options
+// (e.g. an unknown neighbour name), not for unfillable gaps.
+Result<FillReport> fill(Trial& trial, const FillOptions& options,
+                        const ProgressFn& progress = nullptr);
+
+const char* method_name(Method method);
+// Parses "pca", "pca2013", "linear", "spline"; false when unknown.
+bool parse_method(const std::string& text, Method* method);
+
+}  // namespace gapless

@@ -1,0 +1,21 @@
+// Interpolating fills (internal to fill.cpp): linear and cubic spline.
+#pragma once
+
+#include <string>
+
+#include "fill.h"
+
+namespace gapless {
+
+// Fills one gap of one marker by linear interpolation between the measured
+// samples just before and just after it. Returns "" or the reason it cannot.
+std::string fill_linear(Trial& trial, const Gap& gap);
+
+// Fills one gap with a cubic spline through up to kSplineKnotsPerSide measured
+// samples on each side (not-a-knot end conditions, as MATLAB's spline/interp1,
+// used in Federolf 2013's Figure 7; 3 knots -> parabola, 2 -> line).
+std::string fill_spline(Trial& trial, const Gap& gap);
+
+constexpr int kSplineKnotsPerSide = 16;
+
+}  // namespace gapless

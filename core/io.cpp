@@ -1,0 +1,67 @@
+// Format detection by content (extensions lie: mogapfill's gait-raw.c3d is a
+// CSV) and dispatch to the format readers and writers.
+#include "io.h"
+
+#include <cstdio>
+
+namespace gapless {
+
+namespace {
+
+// Text files we read never contain NUL or most other control bytes.
+bool looks_binary(std::string_view bytes, std::size_t* offset) {
+  const std::size_t n = bytes.size() < 65536 ? bytes.size() : 65536;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(bytes[i]);
+    if (c == 0 || (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v')) {
+      *offset = i;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Result<Trial> read_trial(std::string_view bytes) {
+  if (bytes.empty()) return make_error("empty file");
+  // A C3D file starts with the parameter-section pointer (a small block
+  // number, not a printable character) and 0x50, the C3D key, at byte 2.
+  const unsigned char b0 = static_cast<unsigned char>(bytes[0]);
+  if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[1]) == 0x50 &&
+      (b0 < 0x20 || b0 > 0x7E) && b0 != '\t' && b0 != '\n' && b0 != '\r' && b0 != 0xEF)
+    return make_error("C3D is not supported yet (byte 2 is 0x50, the C3D header key)");
+  std::string_view text = bytes;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::size_t offset = 0;
+  if (looks_binary(bytes, &offset)) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[offset]));
+    return make_error("not a text file: byte " + std::to_string(offset + 1) + " is " + hex +
+                      " (expected a TRC or CSV file)");
+  }
+  if (text.substr(0, 12) == "PathFileType") return read_trc(bytes);
+  return read_csv(bytes);
+}
+
+Result<std::string> write_trial(const Trial& trial) {
+  switch (trial.source.format) {
+    case Format::Trc:
+      return write_trc(trial);
+    case Format::Csv:
+      return write_csv(trial);
+  }
+  return make_error("unknown format");
+}
+
+const char* format_extension(Format format) {
+  switch (format) {
+    case Format::Trc:
+      return "trc";
+    case Format::Csv:
+      return "csv";
+  }
+  return "txt";
+}
+
+}  // namespace gapless

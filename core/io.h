@@ -1,0 +1,31 @@
+// Reading and writing trials. Readers take the file's bytes (the browser has
+// no file system) and detect the format by content, not by extension.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "result.h"
+#include "trial.h"
+
+namespace gapless {
+
+// Detects the format from the content and parses it. Errors name the line
+// (and column where it helps) and the problem.
+Result<Trial> read_trial(std::string_view bytes);
+
+// Writes the trial in the format it was read from (trial.source.format),
+// keeping the source's header, order, frame/time columns and number text for
+// every sample that was not filled.
+Result<std::string> write_trial(const Trial& trial);
+
+// Format-specific entry points (used by read_trial / write_trial).
+Result<Trial> read_trc(std::string_view text);
+Result<std::string> write_trc(const Trial& trial);
+Result<Trial> read_csv(std::string_view text);
+Result<std::string> write_csv(const Trial& trial);
+
+// File extension for the trial's source format ("trc", "csv").
+const char* format_extension(Format format);
+
+}  // namespace gapless

@@ -1,0 +1,400 @@
+// PCA gap filling after Federolf (2013) and Gløersen & Federolf (2016).
+//
+// One reconstruction ("job") takes a set of marker columns, the markers among
+// them to reconstruct (their columns are zeroed), the frames to train on (all
+// columns present) and the frames to reconstruct. It works on the d x d
+// covariance of the training frames: PC_zeros comes from the same covariance
+// with the reconstructed columns' rows and columns zeroed, so one covariance
+// serves both PCAs and nothing n x n is ever formed.
+#include "pca_fill.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+namespace gapless {
+namespace {
+
+using Eigen::Index;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A marker is reconstructed from at least this many other markers (three
+// markers fix a rigid segment).
+constexpr int kMinOtherMarkers = 3;
+
+struct Prepared {
+  int frames = 0, markers = 0;
+  std::vector<char> present;      // frames * markers
+  std::vector<int> gapped;        // markers with a gap but measured somewhere
+  std::vector<int> complete;      // markers measured in every frame
+  std::vector<char> never;        // per marker: never measured
+  std::vector<double> centre;     // frames * 3: mean of the complete markers
+  std::vector<double> dist;       // gapped.size() * markers: mean distances
+  bool ok(int f, int m) const { return present[static_cast<size_t>(f) * markers + m] != 0; }
+};
+
+// Mean Euclidean distance from each gapped marker to every marker over the
+// frames where both are measured (NaN if never together); computed once.
+void compute_distances(const Trial& t, Prepared& p) {
+  p.dist.assign(p.gapped.size() * p.markers, kNaN);
+  const double* xyz = t.xyz.data();
+  for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
+    const int g = p.gapped[gi];
+    std::vector<double> sum(p.markers, 0.0);
+    std::vector<int> count(p.markers, 0);
+    for (int f = 0; f < p.frames; ++f) {
+      if (!p.ok(f, g)) continue;
+      const double* row = xyz + static_cast<size_t>(f) * p.markers * 3;
+      const double* pg = row + 3 * g;
+      for (int m = 0; m < p.markers; ++m) {
+        if (!p.ok(f, m)) continue;
+        const double* pm = row + 3 * m;
+        const double dx = pm[0] - pg[0], dy = pm[1] - pg[1], dz = pm[2] - pg[2];
+        sum[m] += std::sqrt(dx * dx + dy * dy + dz * dz);
+        ++count[m];
+      }
+    }
+    for (int m = 0; m < p.markers; ++m)
+      if (count[m] > 0) p.dist[gi * p.markers + m] = sum[m] / count[m];
+  }
+}
+
+Prepared prepare(const Trial& t, FillReport& report) {
+  Prepared p;
+  p.frames = static_cast<int>(t.num_frames());
+  p.markers = static_cast<int>(t.num_markers());
+  p.present.assign(static_cast<size_t>(p.frames) * p.markers, 0);
+  p.never.assign(p.markers, 0);
+  for (int m = 0; m < p.markers; ++m) {
+    int measured = 0;
+    for (int f = 0; f < p.frames; ++f) {
+      const bool ok = !t.missing(f, m);
+      p.present[static_cast<size_t>(f) * p.markers + m] = ok;
+      measured += ok;
+    }
+    if (measured == p.frames) p.complete.push_back(m);
+    else if (measured == 0) p.never[m] = 1;
+    else p.gapped.push_back(m);
+  }
+  p.centre.assign(static_cast<size_t>(p.frames) * 3, 0.0);
+  if (p.complete.empty()) {
+    report.warnings.push_back(
+        "no marker is measured in every frame: the PCA runs without per-frame centring");
+  } else {
+    for (int f = 0; f < p.frames; ++f)
+      for (int a = 0; a < 3; ++a) {
+        double s = 0;
+        for (int m : p.complete) s += t.at(f, m, a);
+        p.centre[f * 3 + a] = s / static_cast<double>(p.complete.size());
+      }
+  }
+  compute_distances(t, p);
+  return p;
+}
+
+struct Job {
+  std::vector<int> columns;      // markers whose coordinates form the posture vector
+  std::vector<char> target;      // per column marker: reconstruct it (zeroed)
+  std::vector<double> weight;    // per column marker
+  std::vector<int> train;        // frames with every column measured
+  std::vector<int> frames;       // frames to reconstruct
+  int fixed_pcs = 0;             // > 0: keep this many PCs (pca2013)
+};
+
+// Number of leading singular values whose cumulative sum reaches `share`.
+int pcs_for_share(const VectorXd& eigenvalues_desc, double share) {
+  VectorXd sv = eigenvalues_desc.cwiseMax(0.0).cwiseSqrt();
+  const double total = sv.sum();
+  if (!(total > 0)) return 1;
+  double cum = 0;
+  for (Index i = 0; i < sv.size(); ++i) {
+    cum += sv[i];
+    if (cum >= share * total) return static_cast<int>(i) + 1;
+  }
+  return static_cast<int>(sv.size());
+}
+
+// Eigen returns eigenvalues ascending; PCA wants them descending.
+void sorted_eigen(const MatrixXd& cov, VectorXd& values, MatrixXd& vectors) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(cov);
+  values = es.eigenvalues().reverse();
+  vectors = es.eigenvectors().rowwise().reverse();
+}
+
+void fix_signs(MatrixXd& png, MatrixXd& pz, Signs signs) {
+  auto max_abs_positive = [](MatrixXd& pc) {
+    for (Index j = 0; j < pc.cols(); ++j) {
+      Index i;
+      pc.col(j).cwiseAbs().maxCoeff(&i);
+      if (pc(i, j) < 0) pc.col(j) *= -1.0;
+    }
+  };
+  max_abs_positive(png);
+  if (signs == Signs::MaxAbsPositive) {
+    max_abs_positive(pz);
+    return;
+  }
+  for (Index j = 0; j < pz.cols(); ++j)
+    if (pz.col(j).dot(png.col(j)) < 0) pz.col(j) *= -1.0;
+}
+
+// Runs one reconstruction and writes the missing samples of the target
+// markers in job.frames. Returns "" on success or the reason it could not.
+std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptions& opt,
+                    int* pcs_used) {
+  const int cm = static_cast<int>(job.columns.size());
+  const Index d = 3 * cm;
+  const Index n = static_cast<Index>(job.train.size());
+  char buf[200];
+  const int others = cm - static_cast<int>(std::count(job.target.begin(), job.target.end(), 1));
+  if (others < kMinOtherMarkers)
+    return "fewer than 3 other markers are measured throughout the gap";
+  if (n <= d || n < 2) {
+    std::snprintf(buf, sizeof buf,
+                  "only %lld complete frames for %lld coordinates (the PCA needs more complete "
+                  "frames than coordinates)",
+                  static_cast<long long>(n), static_cast<long long>(d));
+    return buf;
+  }
+  const double* xyz = t.xyz.data();
+  auto value = [&](int f, int c) {  // centred coordinate c of column layout
+    const int m = job.columns[c / 3], a = c % 3;
+    return xyz[(static_cast<size_t>(f) * p.markers + m) * 3 + a] - p.centre[f * 3 + a];
+  };
+  MatrixXd N(n, d);
+  for (Index r = 0; r < n; ++r)
+    for (Index c = 0; c < d; ++c) N(r, c) = value(job.train[r], static_cast<int>(c));
+  const VectorXd mean = N.colwise().mean();
+  N.rowwise() -= mean.transpose();
+  VectorXd scale(d);  // weight / population SD (SD 0 -> 1)
+  for (Index c = 0; c < d; ++c) {
+    const double sd = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
+    scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
+  }
+  N = N * scale.asDiagonal();
+
+  MatrixXd cov = MatrixXd::Zero(d, d);
+  cov.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
+  cov = cov.selfadjointView<Eigen::Lower>();
+  MatrixXd cov_z = cov;
+  std::vector<Index> target_cols;
+  for (int c = 0; c < cm; ++c)
+    if (job.target[c])
+      for (int a = 0; a < 3; ++a) target_cols.push_back(3 * c + a);
+  for (Index c : target_cols) {
+    cov_z.row(c).setZero();
+    cov_z.col(c).setZero();
+  }
+  VectorXd ev_ng, ev_z;
+  MatrixXd png, pz;
+  sorted_eigen(cov, ev_ng, png);
+  sorted_eigen(cov_z, ev_z, pz);
+
+  int k;
+  if (job.fixed_pcs > 0) {
+    k = std::min<int>(job.fixed_pcs, static_cast<int>(d) - 3);
+  } else {
+    k = std::max(pcs_for_share(ev_ng, opt.min_cum_sv), pcs_for_share(ev_z, opt.min_cum_sv));
+  }
+  k = std::max(1, std::min<int>(k, static_cast<int>(d)));
+  if (pcs_used) *pcs_used = k;
+  MatrixXd png_k = png.leftCols(k), pz_k = pz.leftCols(k);
+  fix_signs(png_k, pz_k, opt.signs);
+
+  const Index g = static_cast<Index>(target_cols.size());
+  MatrixXd png_t(g, k);  // rows of PC_no-gaps for the reconstructed columns
+  for (Index i = 0; i < g; ++i) png_t.row(i) = png_k.row(target_cols[i]);
+  MatrixXd B;  // d x g: maps a zeroed, normalised posture to the targets
+  if (opt.basis == Basis::Reference) {
+    const MatrixXd T = png_k.transpose() * pz_k;
+    B = pz_k * (T * png_t.transpose());
+  } else {
+    B = pz_k * ((pz_k.transpose() * png_k) * png_t.transpose());
+  }
+
+  const Index nf = static_cast<Index>(job.frames.size());
+  MatrixXd Mz(nf, d);
+  for (Index r = 0; r < nf; ++r)
+    for (Index c = 0; c < d; ++c)
+      Mz(r, c) = job.target[c / 3] ? 0.0
+                                   : (value(job.frames[r], static_cast<int>(c)) - mean[c]) *
+                                         scale[c];
+  if (!Mz.allFinite()) return "a marker used for the reconstruction is missing in a gap frame";
+  const MatrixXd R = Mz * B;
+  if (!R.allFinite()) return "the reconstruction is not finite (degenerate data)";
+
+  for (Index r = 0; r < nf; ++r) {
+    const int f = job.frames[r];
+    for (Index i = 0; i < g; ++i) {
+      const Index c = target_cols[i];
+      const int m = job.columns[c / 3], a = static_cast<int>(c % 3);
+      double& out = t.at(f, m, a);
+      if (std::isnan(out) || !p.ok(f, m))
+        out = R(r, i) / scale[c] + mean[c] + p.centre[f * 3 + a];
+    }
+  }
+  return "";
+}
+
+// Resolves a neighbour name: exact, or the part after a "Subject:" prefix.
+int find_marker(const Trial& t, const std::string& name) {
+  for (size_t m = 0; m < t.markers.size(); ++m)
+    if (t.markers[m] == name) return static_cast<int>(m);
+  for (size_t m = 0; m < t.markers.size(); ++m) {
+    const std::string& s = t.markers[m];
+    const auto colon = s.rfind(':');
+    if (colon != std::string::npos && s.compare(colon + 1, std::string::npos, name) == 0)
+      return static_cast<int>(m);
+  }
+  return -1;
+}
+
+void record(FillReport& report, const std::vector<Gap>& gaps, int marker, Method method,
+            const std::string& reason) {
+  for (const Gap& gap : gaps) {
+    if (marker >= 0 && gap.marker != marker) continue;
+    GapResult r;
+    r.gap = gap;
+    r.method = method;
+    r.filled = reason.empty();
+    r.reason = reason.empty() ? "" : "not filled: " + reason;
+    report.gaps.push_back(r);
+  }
+}
+
+}  // namespace
+
+Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& gaps,
+                     FillReport& report, const ProgressFn& progress) {
+  std::vector<double> named_weight(t.num_markers(), 1.0);
+  if (opt.method == Method::Pca2013) {
+    for (const auto* list : {&opt.second, &opt.near}) {
+      for (const std::string& name : *list) {
+        const int m = find_marker(t, name);
+        if (m < 0) return make_error("unknown neighbour marker '" + name + "'");
+        named_weight[m] = list == &opt.near ? opt.near_weight : opt.second_weight;
+      }
+    }
+  }
+  Prepared p = prepare(t, report);
+  const Method method = opt.method;
+  for (const Gap& gap : gaps)
+    if (p.never[gap.marker]) record(report, {gap}, -1, method, "marker never measured in this trial");
+  if (p.gapped.empty()) return 0;
+
+  const double mm = mm_per_unit(t.units);
+  const double sigma = opt.sigma_mm / (mm > 0 ? mm : 1.0);
+  auto gauss = [&](double dist) { return std::exp(-dist * dist / (2 * sigma * sigma)); };
+  std::vector<int> usable;  // every marker measured somewhere
+  for (int m = 0; m < p.markers; ++m)
+    if (!p.never[m]) usable.push_back(m);
+
+  auto frames_where = [&](auto pred) {
+    std::vector<int> out;
+    for (int f = 0; f < p.frames; ++f)
+      if (pred(f)) out.push_back(f);
+    return out;
+  };
+
+  if (method == Method::Pca2013 || opt.strategy == Strategy::R1) {
+    // All gapped markers at once: their columns are zeroed together.
+    Job job;
+    job.columns = usable;
+    std::vector<char> is_gapped(p.markers, 0);
+    for (int g : p.gapped) is_gapped[g] = 1;
+    for (int m : usable) {
+      job.target.push_back(is_gapped[m]);
+      if (method == Method::Pca2013) {
+        job.weight.push_back(named_weight[m]);
+      } else if (is_gapped[m]) {
+        job.weight.push_back(opt.gapped_weight);
+      } else {
+        double dmin = std::numeric_limits<double>::infinity();
+        for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
+          const double dist = p.dist[gi * p.markers + m];
+          if (std::isfinite(dist)) dmin = std::min(dmin, dist);
+        }
+        job.weight.push_back(std::isfinite(dmin) ? gauss(dmin) : 0.0);
+      }
+    }
+    job.train = frames_where([&](int f) {
+      for (int m : usable)
+        if (!p.ok(f, m)) return false;
+      return true;
+    });
+    job.frames = frames_where([&](int f) {
+      for (int g : p.gapped)
+        if (!p.ok(f, g)) return true;
+      return false;
+    });
+    if (method == Method::Pca2013) job.fixed_pcs = opt.num_pcs;
+    const std::string reason = run_job(t, p, job, opt, &report.pcs_used);
+    for (int g : p.gapped) record(report, gaps, g, method, reason);
+    if (progress) progress(1, 1, "all gapped markers");
+    return 0;
+  }
+
+  // R2: one gapped marker at a time.
+  std::vector<char> is_complete(p.markers, 0);
+  for (int m : p.complete) is_complete[m] = 1;
+  int done = 0;
+  for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
+    const int g = p.gapped[gi];
+    const double* dist = &p.dist[gi * p.markers];
+    double sum = 0;
+    int count = 0;
+    for (int m : usable)
+      if (std::isfinite(dist[m])) sum += (m == g ? 0.0 : dist[m]), ++count;
+    const double thresh = opt.distal_threshold * (count ? sum / count : 0.0);
+    std::vector<int> gap_frames = frames_where([&](int f) { return !p.ok(f, g); });
+    // Other gapped markers are dropped (zeroed) when distal or when their gaps
+    // overlap this marker's gap frames (Gløersen & Federolf 2016).
+    auto overlaps = [&](int m) {
+      for (int f : gap_frames)
+        if (!p.ok(f, m)) return true;
+      return false;
+    };
+    std::vector<char> keep(p.markers, 0);
+    std::vector<int> distal;  // non-overlapping but distal gapped markers
+    int others = 0;
+    for (int m : usable) {
+      if (m == g || is_complete[m]) {
+        keep[m] = 1;
+      } else if (!overlaps(m)) {
+        if (std::isfinite(dist[m]) && dist[m] <= thresh) keep[m] = 1;
+        else if (std::isfinite(dist[m])) distal.push_back(m);
+      }
+      others += keep[m] && m != g;
+    }
+    // Gapless extension: with fewer than kMinOtherMarkers others left (e.g. no
+    // marker is complete), the nearest distal ones are kept, since a PCA of the
+    // gapped marker alone would only return its mean.
+    std::sort(distal.begin(), distal.end(), [&](int a, int b) { return dist[a] < dist[b]; });
+    for (size_t i = 0; others < kMinOtherMarkers && i < distal.size(); ++i, ++others)
+      keep[distal[i]] = 1;
+    Job job;
+    for (int m : usable) {
+      if (!keep[m]) continue;
+      job.columns.push_back(m);
+      job.target.push_back(m == g);
+      job.weight.push_back(m == g ? opt.gapped_weight : gauss(dist[m]));
+    }
+    job.train = frames_where([&](int f) {
+      for (int m : job.columns)
+        if (!p.ok(f, m)) return false;
+      return true;
+    });
+    job.frames = std::move(gap_frames);
+    const std::string reason = run_job(t, p, job, opt, &report.pcs_used);
+    record(report, gaps, g, method, reason);
+    if (progress) progress(++done, static_cast<int>(p.gapped.size()), t.markers[g]);
+  }
+  return 0;
+}
+
+}  // namespace gapless

@@ -1,0 +1,207 @@
+#include "text_util.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace gapless::text {
+
+Lines split_lines(std::string_view text) {
+  Lines result;
+  // Files from old Mac tools end lines with a bare CR; everything else uses LF
+  // or CRLF. The first line ending decides what the writer will use.
+  const std::size_t first_lf = text.find('\n');
+  const bool bare_cr = first_lf == std::string_view::npos && text.find('\r') != text.npos;
+  const char eol = bare_cr ? '\r' : '\n';
+  if (bare_cr) {
+    result.line_ending = "\r";
+  } else if (first_lf != text.npos && first_lf > 0 && text[first_lf - 1] == '\r') {
+    result.line_ending = "\r\n";
+  }
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(eol, start);
+    const bool last = end == text.npos;
+    if (last) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    if (!bare_cr && !line.empty() && line.back() == '\r') line.remove_suffix(1);
+    result.lines.push_back(line);
+    start = last ? text.size() : end + 1;
+  }
+  result.final_newline = !text.empty() && text.back() == eol;
+  return result;
+}
+
+static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v'; }
+
+std::size_t used_cells(std::string_view line, char delimiter) {
+  std::size_t end = line.size();
+  while (end > 0 && (line[end - 1] == delimiter || is_space(line[end - 1]))) --end;
+  if (end == 0) return 0;
+  std::size_t cells = 1;
+  for (std::size_t i = 0; i < end; ++i) cells += line[i] == delimiter ? 1 : 0;
+  return cells;
+}
+
+void split_cells(std::string_view line, char delimiter, std::vector<std::string_view>& out) {
+  out.clear();
+  // A plain loop: cells are short, so a memchr call per cell costs more.
+  const char* data = line.data();
+  const std::size_t n = line.size();
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (data[i] == delimiter) {
+      out.emplace_back(data + start, i - start);
+      start = i + 1;
+    }
+  }
+  out.emplace_back(data + start, n - start);
+}
+
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+bool is_blank(std::string_view line, char delimiter) {
+  for (char c : line)
+    if (c != delimiter && !is_space(c)) return false;
+  return true;
+}
+
+static char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (lower(a[i]) != lower(b[i])) return false;
+  return true;
+}
+
+bool parse_number(std::string_view s, double* value) {
+  if (s.empty()) return false;
+  // from_chars rejects a leading '+', which some exporters write.
+  if (s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return false;
+#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *value);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*value);
+#else
+  // strtod also reads hex, "inf" and "nan"; only decimal numbers are accepted.
+  for (char c : s) {
+    const bool ok = (c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e' || c == 'E' ||
+                    c == '+';
+    if (!ok) return false;
+  }
+  // Emscripten's libc++ has no floating-point from_chars; strtod needs a
+  // NUL-terminated copy. Cells are short, so a stack buffer covers them.
+  char buffer[64];
+  std::string heap;
+  const char* begin = buffer;
+  if (s.size() < sizeof buffer) {
+    std::memcpy(buffer, s.data(), s.size());
+    buffer[s.size()] = '\0';
+  } else {
+    heap.assign(s);
+    begin = heap.c_str();
+  }
+  char* end = nullptr;
+  *value = std::strtod(begin, &end);
+  return end == begin + s.size() && std::isfinite(*value);
+#endif
+}
+
+CellKind parse_cell(std::string_view cell, double* value) {
+  cell = trim(cell);
+  if (cell.empty() || iequals(cell, "nan") || iequals(cell, "-nan")) {
+    *value = std::nan("");
+    return CellKind::Missing;
+  }
+  return parse_number(cell, value) ? CellKind::Number : CellKind::Invalid;
+}
+
+std::string cell_error(std::size_t line, std::size_t column, std::string_view cell,
+                       std::string_view problem) {
+  std::string shown(cell.substr(0, 40));
+  if (cell.size() > 40) shown += "...";
+  return "line " + std::to_string(line) + ", column " + std::to_string(column) + ": '" + shown +
+         "' " + std::string(problem);
+}
+
+void DecimalStats::add(std::string_view s) {
+  // One pass by hand: find_first_of calls memchr per character, which showed
+  // up as a sixth of the read time.
+  s = trim(s);
+  std::size_t dot = s.size(), e = s.size();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '.') {
+      dot = i;
+    } else if (s[i] == 'e' || s[i] == 'E') {
+      e = i;
+      break;
+    }
+  }
+  std::size_t decimals = dot < e ? e - dot - 1 : 0;
+  if (decimals > 31) decimals = 31;
+  ++counts_[decimals];
+  if (e == s.size()) {
+    ++fixed_cells_;
+  } else {
+    ++exponent_cells_;
+    ++(s[e] == 'E' ? upper_e_ : lower_e_);
+  }
+}
+
+int DecimalStats::decimals() const {
+  int best = 5;  // nothing seen: a common TRC choice
+  std::size_t best_count = 0;
+  for (int d = 0; d < 32; ++d) {
+    if (counts_[d] > best_count) {
+      best = d;
+      best_count = counts_[d];
+    }
+  }
+  return best;
+}
+
+std::string format_fixed(double value, int decimals) {
+  char buffer[400];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string format_exponent(double value, int decimals, char exponent_char) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, exponent_char == 'e' ? "%.*e" : "%.*E", decimals, value);
+  return buffer;
+}
+
+std::string format_shortest(double value) {
+  char buffer[64];
+  // Frame numbers are integers; %g would turn 100 into "1e+02".
+  if (std::isfinite(value) && value == std::floor(value) && std::fabs(value) < 1e15) {
+    std::snprintf(buffer, sizeof buffer, "%.0f", value);
+    return buffer;
+  }
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
+    double back = 0;
+    if (parse_number(buffer, &back) && same_bits(back, value)) break;
+  }
+  return buffer;
+}
+
+bool same_bits(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  std::uint64_t x, y;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+}  // namespace gapless::text

@@ -1,0 +1,86 @@
+// The trial model: frames x markers x 3 doubles, NaN = missing, plus what the
+// source file's header carried so a writer can reproduce the file.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gapless {
+
+enum class Format { Trc, Csv };
+
+// Everything a writer needs to reproduce the source file byte-for-byte apart
+// from the filled samples. Filled by the reader of `format`; opaque to the
+// fill code. Each data line is stored once, verbatim; writers re-split it
+// (cheap) instead of keeping a string per cell, so a 120 000 x 60 trial costs
+// about its file size here.
+struct SourceInfo {
+  Format format = Format::Trc;
+  char delimiter = '\t';
+  std::string line_ending = "\n";
+  bool final_newline = true;
+  // Verbatim lines before the first data row (without line endings), in order;
+  // for TRC the five header lines plus any blank separator lines.
+  std::vector<std::string> header_lines;
+  // Verbatim lines after the last data row (blank lines, other CSV sections).
+  std::vector<std::string> trailer_lines;
+  // One verbatim data line per frame (without line ending). Empty when the
+  // trial did not come from a file.
+  std::vector<std::string> rows;
+  // Where the rows keep their columns (0-based cell index, -1 = absent).
+  // Coordinates are contiguous: marker m axis a is cell first_coord_column+3m+a.
+  int frame_column = 0;
+  int time_column = 1;
+  int first_coord_column = 2;
+  // Markers the rows were read as; a writer uses `rows` only when the trial
+  // still has this many markers and rows.size() frames.
+  std::size_t num_markers = 0;
+  // How filled values are written: the file's most common decimals (at least
+  // a micrometre's worth, see the writers), or e-notation if the file used it.
+  int decimals = 5;
+  bool exponent_notation = false;
+  char exponent_char = 'E';
+  // Text written for a cell that became missing. TRC always writes "" (an
+  // empty field, which OpenSim reads as NaN); CSV keeps the file's spelling
+  // ("NaN" in MATLAB exports, "" in Vicon's).
+  std::string missing_text;
+};
+
+struct Trial {
+  std::vector<std::string> markers;
+  double rate = 0.0;          // Hz; 0 when the file does not say
+  std::string units = "mm";  // "mm", "cm", "m" (or what the file says)
+  std::vector<double> frame_numbers;  // one per frame, as in the file
+  std::vector<double> times;          // one per frame; empty when absent
+  std::vector<double> xyz;            // frames * markers * 3, NaN = missing
+  SourceInfo source;
+  std::vector<std::string> warnings;  // reader's notes (e.g. NumFrames mismatch)
+
+  std::size_t num_markers() const { return markers.size(); }
+  std::size_t num_frames() const {
+    return markers.empty() ? frame_numbers.size() : xyz.size() / (3 * markers.size());
+  }
+  double& at(std::size_t frame, std::size_t marker, int axis) {
+    return xyz[(frame * markers.size() + marker) * 3 + axis];
+  }
+  double at(std::size_t frame, std::size_t marker, int axis) const {
+    return xyz[(frame * markers.size() + marker) * 3 + axis];
+  }
+  // A marker is missing in a frame when any of its coordinates is missing.
+  bool missing(std::size_t frame, std::size_t marker) const {
+    const double* p = &xyz[(frame * markers.size() + marker) * 3];
+    return std::isnan(p[0]) || std::isnan(p[1]) || std::isnan(p[2]);
+  }
+};
+
+// Millimetres per file unit ("mm" -> 1, "cm" -> 10, "m" -> 1000); 1 when unknown.
+double mm_per_unit(const std::string& units);
+
+// Sets all three coordinates to NaN wherever any one is missing, so the
+// model's "missing" is the same for every axis.
+void normalize_missing(Trial& trial);
+
+}  // namespace gapless

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The main job: builds everything (CLI, wasm, page) and serves the page on
+# 127.0.0.1, printing its URL. Installs what it needs first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+
+data="${GAPLESS_DATA:-$PWD/../shared/data}"
+trial="$data/federolf2013/OneLegBalancing_18seconds_noGaps.trc"
+if [ -f "$trial" ]; then
+  echo "start: the paper's balance trial, LKNE deleted after 2150 of 4300 frames:"
+  build/cli/gapless evaluate "$trial" --marker LKNE --keep-frames 2150
+fi
+
+if [ -f package.json ]; then
+  npm run build:wasm
+  npm run build
+  exec npm run serve
+fi

@@ -1,0 +1,23 @@
+import { chromium } from 'playwright-core';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { startServer } from '/work/main/scripts/web/serve.mjs';
+const s = await startServer({ prefix: '/lab/gapless/' });
+const ctx = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'gl-')), { executablePath: '/usr/bin/chromium', headless: true, viewport: {width:1280,height:720},
+ args: ['--no-sandbox','--disable-gpu','--enable-unsafe-swiftshader','--disable-quic','--no-first-run','--disable-background-networking','--disable-component-update','--disable-sync'] });
+const page = ctx.pages()[0] || await ctx.newPage();
+page.on('console', m => console.log('console:', m.type(), m.text()));
+page.on('pageerror', e => console.log('pageerror:', e.message));
+await page.goto(process.argv[2] || s.url);
+await page.waitForTimeout(1500);
+console.log('status:', await page.textContent('[data-testid=status]'));
+await page.setInputFiles('[data-testid=file-input]', '/work/shared/data/opensim-core/dataWithBlanksForMissingMarkers.trc');
+await page.waitForTimeout(1500);
+console.log('status:', await page.textContent('[data-testid=status]'));
+await page.click('[data-testid=fill-button]');
+await page.waitForFunction(() => /filled$/.test(document.querySelector('[data-testid=status]').textContent), null, {timeout: 60000});
+console.log('status:', await page.textContent('[data-testid=status]'), await page.getAttribute('[data-testid=status]', 'data-fill-ms'));
+await page.screenshot({ path: '/tmp/shot.png' });
+console.log(s.log.map(e=>`${e.status} ${e.bytes} ${e.path}`).join('\n'));
+await ctx.close(); await s.close();

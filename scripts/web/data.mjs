@@ -1,0 +1,42 @@
+// Shared by the build and the tests: where the real recordings are, and how
+// to make the paper's test variant of a trial (one marker deleted for the
+// last part of the trial) without touching the original file.
+import { existsSync, statSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+export const repoRoot = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
+
+// $GAPLESS_DATA, else ../shared/data beside the checkout; null if absent.
+export function dataDir() {
+  const dir = process.env.GAPLESS_DATA || resolve(repoRoot, '..', 'shared', 'data');
+  return existsSync(dir) && statSync(dir).isDirectory() ? dir : null;
+}
+
+export const BALANCE_TRIAL = 'federolf2013/OneLegBalancing_18seconds_noGaps.trc';
+export const BALANCE_MARKER = 'RKNE';
+export const GAPPY_TRIAL = 'opensim-core/dataWithBlanksForMissingMarkers.trc';
+
+// Blanks the cells of `marker` in every data row from frame index
+// floor(keepFraction * frames) on, in a tab-separated TRC; every other byte
+// stays as it was.
+export function deleteMarkerTail(text, marker, keepFraction = 0.5) {
+  const eol = text.includes('\r\n') ? '\r\n' : '\n';
+  const lines = text.split(eol);
+  const names = lines[3].split('\t');
+  const column = names.indexOf(marker);
+  if (column < 0) throw new Error(`marker ${marker} not in the TRC header`);
+  // Names sit at columns 2, 5, 8, ... (Frame#, Time, then X Y Z per marker).
+  let first = 5;
+  while (first < lines.length && !/^\s*\d/.test(lines[first])) first++;
+  let last = lines.length - 1;
+  while (last > first && !/^\s*\d/.test(lines[last])) last--;
+  const frames = last - first + 1;
+  const keep = Math.floor(keepFraction * frames);
+  for (let i = first + keep; i <= last; i++) {
+    const cells = lines[i].split('\t');
+    cells[column] = cells[column + 1] = cells[column + 2] = '';
+    lines[i] = cells.join('\t');
+  }
+  return { text: lines.join(eol), frames, keep, column: (column - 2) / 3 };
+}
