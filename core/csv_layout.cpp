@@ -146,7 +146,8 @@ Result<Layout> find_layout(const std::vector<std::string_view>& lines, char deli
   std::vector<std::string_view> cells, axes;
   std::size_t i = 0;
   while (i < lines.size() && text::is_blank(lines[i], delimiter)) ++i;
-  if (i == lines.size()) return make_error("empty file");
+  if (i == lines.size())
+    return make_error("no data: the file holds only delimiters and blank lines");
   if (looks_numeric(lines[i], delimiter, cells)) {
     Layout layout;  // headerless
     layout.data_begin = i;
@@ -157,7 +158,8 @@ Result<Layout> find_layout(const std::vector<std::string_view>& lines, char deli
   // "Trajectories" (a "Devices" section may come first).
   text::split_cells(lines[i], delimiter, cells);
   bool lone_title = !unquote(cells[0]).empty();
-  for (std::size_t c = 1; c < cells.size(); ++c) lone_title = lone_title && unquote(cells[c]).empty();
+  for (std::size_t c = 1; c < cells.size(); ++c)
+    lone_title = lone_title && unquote(cells[c]).empty();
   double rate = 0;
   if (lone_title) {
     const std::string title(unquote(cells[0]));

@@ -12,10 +12,10 @@
 namespace gapless::csv {
 
 struct Layout {
-  std::size_t data_begin = 0;  // index of the first data line
-  int frame_column = -1;       // -1: none (frames numbered 1..N)
-  int time_column = -1;        // -1: none
-  int first_coord_column = 0;  // x,y,z per marker from here, contiguous
+  std::size_t data_begin = 0;      // index of the first data line
+  int frame_column = -1;           // -1: none (frames numbered 1..N)
+  int time_column = -1;            // -1: none
+  int first_coord_column = 0;      // x,y,z per marker from here, contiguous
   std::vector<std::string> names;  // empty: headerless, named M1..Mn later
   std::size_t width = 0;           // cells in the header (limit for data rows)
   std::string units;               // "" when the file does not say

@@ -56,7 +56,7 @@ class MissingSpelling {
 }  // namespace
 
 Result<Trial> read_csv(std::string_view bytes) {
-  if (text::trim(bytes).empty()) return make_error("empty file");
+  if (text::only_whitespace(bytes)) return make_error("empty file");
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   const char delimiter = detect_delimiter(lines);
@@ -159,8 +159,7 @@ Result<Trial> read_csv(std::string_view bytes) {
   for (std::size_t i = trailer_begin; i < end; ++i) source.trailer_lines.emplace_back(lines[i]);
   for (std::size_t i = trailer_begin; i < end; ++i) {
     if (!text::is_blank(lines[i], delimiter)) {
-      trial.warnings.push_back("line " + std::to_string(i + 1) + ": " +
-                               std::to_string(end - i) +
+      trial.warnings.push_back("line " + std::to_string(i + 1) + ": " + std::to_string(end - i) +
                                " lines after the data (another section?) are kept verbatim "
                                "but not read");
       break;

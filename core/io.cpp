@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "text_util.h"
+
 namespace gapless {
 
 namespace {
@@ -24,7 +26,7 @@ bool looks_binary(std::string_view bytes, std::size_t* offset) {
 }  // namespace
 
 Result<Trial> read_trial(std::string_view bytes) {
-  if (bytes.empty()) return make_error("empty file");
+  if (text::only_whitespace(bytes)) return make_error("empty file");
   // A C3D file starts with the parameter-section pointer (a small block
   // number, not a printable character) and 0x50, the C3D key, at byte 2.
   const unsigned char b0 = static_cast<unsigned char>(bytes[0]);

@@ -45,18 +45,19 @@ void compute_distances(const Trial& t, Prepared& p) {
   const double* xyz = t.xyz.data();
   for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
     const int g = p.gapped[gi];
-    std::vector<double> sum(p.markers, 0.0);
-    std::vector<int> count(p.markers, 0);
+    std::vector<double> sum(p.markers, 0.0), count(p.markers, 0.0);
     for (int f = 0; f < p.frames; ++f) {
       if (!p.ok(f, g)) continue;
       const double* row = xyz + static_cast<size_t>(f) * p.markers * 3;
-      const double* pg = row + 3 * g;
+      const char* ok = &p.present[static_cast<size_t>(f) * p.markers];
+      const double gx = row[3 * g], gy = row[3 * g + 1], gz = row[3 * g + 2];
+      // Branch-free so the compiler can vectorise; missing markers hold NaN
+      // and are masked out by the select.
       for (int m = 0; m < p.markers; ++m) {
-        if (!p.ok(f, m)) continue;
-        const double* pm = row + 3 * m;
-        const double dx = pm[0] - pg[0], dy = pm[1] - pg[1], dz = pm[2] - pg[2];
-        sum[m] += std::sqrt(dx * dx + dy * dy + dz * dz);
-        ++count[m];
+        const double dx = row[3 * m] - gx, dy = row[3 * m + 1] - gy, dz = row[3 * m + 2] - gz;
+        const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        sum[m] += ok[m] ? dist : 0.0;
+        count[m] += ok[m] ? 1.0 : 0.0;
       }
     }
     for (int m = 0; m < p.markers; ++m)
@@ -162,13 +163,19 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
     return buf;
   }
   const double* xyz = t.xyz.data();
-  auto value = [&](int f, int c) {  // centred coordinate c of column layout
-    const int m = job.columns[c / 3], a = c % 3;
-    return xyz[(static_cast<size_t>(f) * p.markers + m) * 3 + a] - p.centre[f * 3 + a];
+  // Column c of a posture matrix over `frames`: centred coordinate c.
+  auto fill_columns = [&](MatrixXd& X, const std::vector<int>& frames) {
+    for (Index c = 0; c < d; ++c) {
+      const int m = job.columns[c / 3], a = static_cast<int>(c % 3);
+      double* col = X.col(c).data();
+      for (size_t r = 0; r < frames.size(); ++r) {
+        const size_t f = static_cast<size_t>(frames[r]);
+        col[r] = xyz[(f * p.markers + m) * 3 + a] - p.centre[f * 3 + a];
+      }
+    }
   };
   MatrixXd N(n, d);
-  for (Index r = 0; r < n; ++r)
-    for (Index c = 0; c < d; ++c) N(r, c) = value(job.train[r], static_cast<int>(c));
+  fill_columns(N, job.train);
   const VectorXd mean = N.colwise().mean();
   N.rowwise() -= mean.transpose();
   VectorXd scale(d);  // weight / population SD (SD 0 -> 1)
@@ -217,15 +224,17 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
     B = pz_k * ((pz_k.transpose() * png_k) * png_t.transpose());
   }
 
+  // R = M_zeros * B with M_zeros = (X - mean) * diag(scale), target columns
+  // zeroed: fold the scaling into B's rows instead of scaling M.
+  for (Index c : target_cols) B.row(c).setZero();
+  const MatrixXd Bs = scale.asDiagonal() * B;
+  const Eigen::RowVectorXd offset = mean.transpose() * Bs;
   const Index nf = static_cast<Index>(job.frames.size());
   MatrixXd Mz(nf, d);
-  for (Index r = 0; r < nf; ++r)
-    for (Index c = 0; c < d; ++c)
-      Mz(r, c) = job.target[c / 3] ? 0.0
-                                   : (value(job.frames[r], static_cast<int>(c)) - mean[c]) *
-                                         scale[c];
+  fill_columns(Mz, job.frames);
+  for (Index c : target_cols) Mz.col(c).setZero();  // may hold NaN (the gap)
   if (!Mz.allFinite()) return "a marker used for the reconstruction is missing in a gap frame";
-  const MatrixXd R = Mz * B;
+  const MatrixXd R = (Mz * Bs).rowwise() - offset;
   if (!R.allFinite()) return "the reconstruction is not finite (degenerate data)";
 
   for (Index r = 0; r < nf; ++r) {

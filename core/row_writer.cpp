@@ -85,8 +85,8 @@ void append_coordinate(std::string& out, double value, std::string_view original
 }  // namespace
 
 void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
-                       const NumberFormat& format, std::string_view missing,
-                       bool keep_missing_text, std::vector<std::string_view>& cells) {
+                       const NumberFormat& format, std::string_view missing, bool keep_missing_text,
+                       std::vector<std::string_view>& cells) {
   const SourceInfo& s = trial.source;
   text::split_cells(s.rows[frame], s.delimiter, cells);
   const std::size_t markers = trial.num_markers();

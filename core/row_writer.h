@@ -37,8 +37,8 @@ void append_lines(std::string& out, const std::vector<std::string>& lines, std::
 // that was missing and still is keeps its text (CSV) instead of becoming
 // `missing` (TRC writes "" there).
 void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
-                       const NumberFormat& format, std::string_view missing,
-                       bool keep_missing_text, std::vector<std::string_view>& scratch);
+                       const NumberFormat& format, std::string_view missing, bool keep_missing_text,
+                       std::vector<std::string_view>& scratch);
 
 // Appends a freshly laid out row: [frame] [time] x1 y1 z1 ... joined by
 // `delimiter`. Original texts (trimmed) are reused where the values are

@@ -61,7 +61,6 @@ void split_cells(std::string_view line, char delimiter, std::vector<std::string_
   out.emplace_back(data + start, n - start);
 }
 
-
 std::string_view trim(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
@@ -75,6 +74,12 @@ bool is_blank(std::string_view line, char delimiter) {
 }
 
 static char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+bool only_whitespace(std::string_view s) {
+  for (char c : s)
+    if (!is_space(c) && c != '\n' && c != '\f') return false;
+  return true;
+}
 
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
@@ -94,8 +99,8 @@ bool parse_number(std::string_view s, double* value) {
 #else
   // strtod also reads hex, "inf" and "nan"; only decimal numbers are accepted.
   for (char c : s) {
-    const bool ok = (c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e' || c == 'E' ||
-                    c == '+';
+    const bool ok =
+        (c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e' || c == 'E' || c == '+';
     if (!ok) return false;
   }
   // Emscripten's libc++ has no floating-point from_chars; strtod needs a

@@ -34,6 +34,9 @@ std::string_view trim(std::string_view s);
 // True when the line holds nothing but delimiters and whitespace.
 bool is_blank(std::string_view line, char delimiter);
 
+// True for an empty text or one of only whitespace and line breaks.
+bool only_whitespace(std::string_view s);
+
 bool iequals(std::string_view a, std::string_view b);
 
 enum class CellKind { Number, Missing, Invalid };

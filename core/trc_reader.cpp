@@ -52,8 +52,8 @@ std::size_t axis_row_markers(const std::vector<std::string_view>& cells) {
   std::size_t most = 0;
   for (std::string_view c : cells) {
     c = text::trim(c);
-    if (c.size() < 2 || (c[0] != 'X' && c[0] != 'Y' && c[0] != 'Z' && c[0] != 'x' &&
-                         c[0] != 'y' && c[0] != 'z'))
+    if (c.size() < 2 ||
+        (c[0] != 'X' && c[0] != 'Y' && c[0] != 'Z' && c[0] != 'x' && c[0] != 'y' && c[0] != 'z'))
       continue;
     std::size_t n = 0;
     bool digits = true;
@@ -95,7 +95,7 @@ std::vector<std::string> marker_names(const std::vector<std::string_view>& cells
 }  // namespace
 
 Result<Trial> read_trc(std::string_view bytes) {
-  if (text::trim(bytes).empty()) return make_error("empty file");
+  if (text::only_whitespace(bytes)) return make_error("empty file");
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   std::string_view first = lines[0];
@@ -123,8 +123,9 @@ Result<Trial> read_trc(std::string_view bytes) {
   text::split_cells(lines[1], delimiter, header.keys);
   text::split_cells(lines[2], delimiter, header.values);
   if (!header.has("DataRate") && !header.has("CameraRate") && !header.has("NumFrames"))
-    return make_error("line 2: expected the header keys (DataRate, CameraRate, NumFrames, "
-                      "NumMarkers, Units, ...)");
+    return make_error(
+        "line 2: expected the header keys (DataRate, CameraRate, NumFrames, "
+        "NumMarkers, Units, ...)");
   trial.rate = read_rate(header, trial.warnings);
   trial.units = std::string(header.get("Units"));
   if (trial.units.empty()) {
@@ -181,10 +182,10 @@ Result<Trial> read_trc(std::string_view bytes) {
   auto too_big = reader::check_size(frames, markers, bytes.size(), widest_line);
   if (!too_big.empty()) return make_error(too_big);
   if (row_markers > names.size() && !names.empty())
-    trial.warnings.push_back(
-        "line " + std::to_string(widest_line) + ": rows hold up to " + std::to_string(row_markers) +
-        " markers but the header names " + std::to_string(names.size()) +
-        "; the extra columns are read as unnamed markers");
+    trial.warnings.push_back("line " + std::to_string(widest_line) + ": rows hold up to " +
+                             std::to_string(row_markers) + " markers but the header names " +
+                             std::to_string(names.size()) +
+                             "; the extra columns are read as unnamed markers");
   names.resize(markers);
   reader::name_markers(names, trial.warnings);
   trial.markers = std::move(names);
@@ -203,8 +204,8 @@ Result<Trial> read_trc(std::string_view bytes) {
       return make_error(text::cell_error(i + 1, 1, cells[0], "is not a frame number"));
     trial.frame_numbers[r] = value;
     if (cells.size() < 2 || text::parse_cell(cells[1], &value) == CellKind::Invalid)
-      return make_error(text::cell_error(i + 1, 2, cells.size() < 2 ? "" : cells[1],
-                                         "is not a time"));
+      return make_error(
+          text::cell_error(i + 1, 2, cells.size() < 2 ? "" : cells[1], "is not a time"));
     trial.times[r] = value;
     double* row = trial.xyz.data() + r * markers * 3;
     const std::size_t n = std::min(cells.size(), 2 + markers * 3);

@@ -18,8 +18,9 @@ void append_standard_header(std::string& out, const Trial& trial) {
   const std::string first_frame =
       trial.frame_numbers.empty() ? "1" : text::format_shortest(trial.frame_numbers[0]);
   out += "PathFileType\t4\t(X/Y/Z)\tgapless.trc\n";
-  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame"
-         "\tOrigNumFrames\n";
+  out +=
+      "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame"
+      "\tOrigNumFrames\n";
   out += rate + "\t" + rate + "\t" + frames + "\t" + std::to_string(trial.num_markers()) + "\t" +
          trial.units + "\t" + rate + "\t" + first_frame + "\t" + frames + "\n";
   out += "Frame#\tTime";

@@ -51,8 +51,8 @@ struct SourceInfo {
 
 struct Trial {
   std::vector<std::string> markers;
-  double rate = 0.0;          // Hz; 0 when the file does not say
-  std::string units = "mm";  // "mm", "cm", "m" (or what the file says)
+  double rate = 0.0;                  // Hz; 0 when the file does not say
+  std::string units = "mm";           // "mm", "cm", "m" (or what the file says)
   std::vector<double> frame_numbers;  // one per frame, as in the file
   std::vector<double> times;          // one per frame; empty when absent
   std::vector<double> xyz;            // frames * markers * 3, NaN = missing

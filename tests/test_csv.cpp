@@ -83,8 +83,9 @@ TEST(CsvRead, NamedColumnsWithFrameAndTime) {
 }
 
 TEST(CsvRead, NamesOverAxisRow) {
-  const std::string text = "Frame,Time,LASI,,,,,,RASI,,\n,,X,Y,Z,X,Y,Z,X,Y,Z\n"
-                           "1,0,1,2,3,4,5,6,7,8,9\n";
+  const std::string text =
+      "Frame,Time,LASI,,,,,,RASI,,\n,,X,Y,Z,X,Y,Z,X,Y,Z\n"
+      "1,0,1,2,3,4,5,6,7,8,9\n";
   const Trial t = read_ok(text);
   EXPECT_EQ(t.markers, (std::vector<std::string>{"LASI", "Unnamed_2", "RASI"}));
   EXPECT_EQ(t.source.frame_column, 0);

@@ -167,7 +167,8 @@ TEST(RoundTrip, ReadWriteReadIsIdenticalAndUnfilledWriteKeepsEveryValue) {
         // The output cell must be missing; the model already agreed (above).
         const std::size_t m = (c - first->source.first_coord_column) / 3;
         ASSERT_GE(c, static_cast<std::size_t>(first->source.first_coord_column));
-        ASSERT_TRUE(first->missing(r, m)) << "row " << r << " cell " << c << ": " << x << " -> " << y;
+        ASSERT_TRUE(first->missing(r, m))
+            << "row " << r << " cell " << c << ": " << x << " -> " << y;
       }
     }
     const bool bytes_equal = *written == bytes;

@@ -15,8 +15,8 @@ const char* kKeys =
     "OrigNumFrames\n";
 
 // A two-marker tab TRC with the given data rows (each ending in "\n").
-std::string two_markers(const std::string& rows, const std::string& values =
-                                                     "100\t100\t3\t2\tmm\t100\t1\t3\n") {
+std::string two_markers(const std::string& rows,
+                        const std::string& values = "100\t100\t3\t2\tmm\t100\t1\t3\n") {
   return std::string("PathFileType\t4\t(X/Y/Z)\ttest.trc\n") + kKeys + values +
          "Frame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n" + rows;
 }
@@ -46,8 +46,9 @@ std::string write_ok(const Trial& t) {
 }
 
 TEST(TrcRead, StandardFile) {
-  const Trial t = read_ok(two_markers("1\t0.00\t1.5\t2.5\t3.5\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n"
-                                      "3\t0.02\t7\t8\t9\t10\t11\t12\n"));
+  const Trial t =
+      read_ok(two_markers("1\t0.00\t1.5\t2.5\t3.5\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n"
+                          "3\t0.02\t7\t8\t9\t10\t11\t12\n"));
   ASSERT_EQ(t.markers, (std::vector<std::string>{"A", "B"}));
   EXPECT_EQ(t.num_frames(), 3u);
   EXPECT_DOUBLE_EQ(t.rate, 100);
@@ -61,8 +62,9 @@ TEST(TrcRead, StandardFile) {
 }
 
 TEST(TrcRead, CrlfTrailingTabsNoFinalNewline) {
-  std::string text = two_markers("1\t0\t1\t2\t3\t4\t5\t6\t\n2\t0.01\t1\t2\t3\t4\t5\t6\t\n"
-                                 "3\t0.02\t1\t2\t3\t4\t5\t6\t");
+  std::string text = two_markers(
+      "1\t0\t1\t2\t3\t4\t5\t6\t\n2\t0.01\t1\t2\t3\t4\t5\t6\t\n"
+      "3\t0.02\t1\t2\t3\t4\t5\t6\t");
   std::string crlf;
   for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
   const Trial t = read_ok(crlf);
@@ -75,8 +77,9 @@ TEST(TrcRead, CrlfTrailingTabsNoFinalNewline) {
 }
 
 TEST(TrcRead, NanSpellingsAndEmptyFieldsAreMissing) {
-  const Trial t = read_ok(two_markers(
-      "1\t0\tNaN\tnan\t  NAN\t4\t5\t6\n2\t0.01\tnaN\t2\t3\t\t\t\n3\t0.02\t1\t2\t3\t4\t   Nan\t6\n"));
+  const Trial t = read_ok(
+      two_markers("1\t0\tNaN\tnan\t  NAN\t4\t5\t6\n2\t0.01\tnaN\t2\t3\t\t\t\n3\t0.02\t1\t2\t3\t4\t "
+                  "  Nan\t6\n"));
   EXPECT_TRUE(t.missing(0, 0));
   EXPECT_FALSE(t.missing(0, 1));
   EXPECT_TRUE(t.missing(1, 0));
@@ -100,8 +103,8 @@ TEST(TrcRead, ENotationAndPaddedHeaderValues) {
 }
 
 TEST(TrcRead, NumFramesMismatchTrustsRowsWithWarning) {
-  const Trial t = read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n",
-                                      "100\t100\t1000000000\t2\tmm\t100\t1\t3\n"));
+  const Trial t =
+      read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n", "100\t100\t1000000000\t2\tmm\t100\t1\t3\n"));
   EXPECT_EQ(t.num_frames(), 1u);
   EXPECT_TRUE(has_warning(t, "NumFrames says '1000000000'"));
   EXPECT_LT(t.xyz.capacity(), 100u);  // the header's claim reserved nothing
@@ -154,9 +157,10 @@ TEST(TrcRead, NoNamesAtAllLikeBtkUnnamed) {
 }
 
 TEST(TrcRead, TabsOnlyLineNoXRowAndNamesWithSpaces) {
-  const std::string text = std::string("PathFileType\t4\t(X/Y/Z)\tt.trc\n") + kKeys +
-                           "100\t100\t1\t2\tmm\t100\t1\t1\nFrame#\tTime\tknee 1\t\t\t right toe \t\t\n"
-                           "\t\t\t\t\t\t\t\n1\t0\t1\t2\t3\t4\t5\t6";
+  const std::string text =
+      std::string("PathFileType\t4\t(X/Y/Z)\tt.trc\n") + kKeys +
+      "100\t100\t1\t2\tmm\t100\t1\t1\nFrame#\tTime\tknee 1\t\t\t right toe \t\t\n"
+      "\t\t\t\t\t\t\t\n1\t0\t1\t2\t3\t4\t5\t6";
   const Trial t = read_ok(text);
   EXPECT_EQ(t.markers, (std::vector<std::string>{"knee 1", "right toe"}));
   EXPECT_EQ(t.num_frames(), 1u);
@@ -180,8 +184,8 @@ TEST(TrcRead, BadRatesGiveZeroWithWarning) {
     EXPECT_EQ(t.rate, 0) << rate;
     EXPECT_TRUE(has_warning(t, "rate unknown (0)")) << rate;
   }
-  const Trial camera = read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n",
-                                           "0\t250\t1\t2\tmm\t100\t1\t1\n"));
+  const Trial camera =
+      read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n", "0\t250\t1\t2\tmm\t100\t1\t1\n"));
   EXPECT_EQ(camera.rate, 250);
   EXPECT_TRUE(has_warning(camera, "using CameraRate"));
 }
@@ -268,14 +272,12 @@ TEST(TrcWrite, FilledValuesGetAtLeastMicrometrePrecision) {
   mm.at(0, 1, 2) = 6;
   // y keeps its original "5": the filled value is bit-identical to it.
   EXPECT_NE(write_ok(mm).find("\t1.5\t2\t3\t4.123\t5\t6.000\n"), std::string::npos);
-  Trial m = read_ok(two_markers("1\t0\t0.1\t0.2\t0.3\t\t\t\n",
-                                "100\t100\t1\t2\tm\t100\t1\t1\n"));
+  Trial m = read_ok(two_markers("1\t0\t0.1\t0.2\t0.3\t\t\t\n", "100\t100\t1\t2\tm\t100\t1\t1\n"));
   m.at(0, 1, 0) = 0.123456789;
   m.at(0, 1, 1) = m.at(0, 1, 2) = 0.5;
-  EXPECT_NE(write_ok(m).find("\t0.1\t0.2\t0.3\t0.123457\t0.500000\t0.500000\n"),
-            std::string::npos);
-  Trial e = read_ok(two_markers("1\t0\t-2.73E-01\t7.46E-02\t1.50E+00\t\t\t\n",
-                                "100\t100\t1\t2\tm\t100\t1\t1\n"));
+  EXPECT_NE(write_ok(m).find("\t0.1\t0.2\t0.3\t0.123457\t0.500000\t0.500000\n"), std::string::npos);
+  Trial e = read_ok(
+      two_markers("1\t0\t-2.73E-01\t7.46E-02\t1.50E+00\t\t\t\n", "100\t100\t1\t2\tm\t100\t1\t1\n"));
   e.at(0, 1, 0) = e.at(0, 1, 1) = e.at(0, 1, 2) = -0.0123456789;
   EXPECT_NE(write_ok(e).find("\t1.50E+00\t-1.234568E-02\t-1.234568E-02\t-1.234568E-02\n"),
             std::string::npos);

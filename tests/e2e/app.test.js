@@ -1,0 +1,389 @@
+// Browser end-to-end: Debian's Chromium (playwright-core) against the built
+// dist/ served on 127.0.0.1 (also under a sub-path) and the single-file page
+// from file://. Real recordings from ../shared/data; tests needing them skip
+// (saying so) only when that directory is absent.
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { startServer } from '../../scripts/web/serve.mjs';
+import { BALANCE_MARKER, BALANCE_TRIAL, GAPPY_TRIAL, cliPath, compareTables, dataDir, deleteMarkerTail, repoRoot, trcValues } from '../../scripts/web/data.mjs';
+import { canvasCoverage, chromiumAvailable, launch, statusText, waitForStatus } from './browser.js';
+
+const dist = join(repoRoot, 'dist');
+const single = join(repoRoot, 'dist-single', 'gapless.html');
+const data = dataDir();
+const cli = cliPath();
+const withData = data ? it : it.skip;
+if (!data) console.warn('e2e: SKIPPING the tests on real recordings: set GAPLESS_DATA or provide ../shared/data');
+if (!cli) console.warn('e2e: the native CLI is absent ($GAPLESS_CLI or build/cli/gapless): download comparisons are skipped');
+
+const work = mkdtempSync(join(tmpdir(), 'gapless-e2e-'));
+let server;
+const results = {};
+
+beforeAll(async () => {
+  if (!existsSync(join(dist, 'index.html'))) throw new Error('dist/ is missing: run `npm run build:wasm && npm run build` first');
+  if (!chromiumAvailable()) throw new Error('/usr/bin/chromium is missing: apt-get install -y chromium');
+  server = await startServer({ root: dist, prefix: '/lab/gapless/' });
+});
+
+afterAll(async () => {
+  await server?.close();
+  if (Object.keys(results).length) {
+    console.log(`e2e measurements:\n${JSON.stringify(results, null, 2)}`);
+    mkdirSync(join(repoRoot, 'test-results'), { recursive: true });
+    writeFileSync(join(repoRoot, 'test-results', 'e2e.json'), JSON.stringify(results, null, 2) + '\n');
+  }
+});
+
+function cliFill(inputPath, extraArgs = []) {
+  const out = `${inputPath}.cli-out`;
+  const t0 = performance.now();
+  execFileSync(cli, ['fill', inputPath, '-o', out, ...extraArgs], { stdio: 'pipe' });
+  return { text: readFileSync(out, 'utf8'), ms: performance.now() - t0 };
+}
+
+function foreignRequests(requests, allowedOrigin) {
+  return requests.filter((u) => {
+    if (u.startsWith('data:') || u.startsWith('blob:')) return false;
+    if (allowedOrigin === 'file') return !u.startsWith('file:');
+    return new URL(u).origin !== allowedOrigin;
+  });
+}
+
+async function openFile(page, path, name) {
+  await page.setInputFiles('[data-testid=file-input]', { name: name || path.split('/').pop(), mimeType: 'text/plain', buffer: readFileSync(path) });
+  return waitForStatus(page, /^(Opened|Could not open)/);
+}
+
+describe('dist/ served from a sub-path', () => {
+  it('cold load: what is transferred (no service worker), and no request leaves the origin', async () => {
+    const b = await launch({ serviceWorkers: 'block' });
+    try {
+      const before = server.log.length;
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      await b.page.waitForTimeout(300);
+      const entries = server.log.slice(before);
+      const bytes = entries.reduce((s, e) => s + e.bytes, 0);
+      const wasm = entries.find((e) => e.path.endsWith('.wasm'));
+      results.coldLoadBytesGzip = bytes;
+      results.coldLoadFiles = entries.map((e) => `${e.path.replace('/lab/gapless/', './')} ${e.bytes} B ${e.encoding}`);
+      results.wasmBytesTransferred = wasm?.bytes;
+      expect(entries.every((e) => e.status === 200)).toBe(true);
+      expect(bytes).toBeLessThanOrEqual(1.5 * 1024 * 1024);
+      expect(foreignRequests(b.requests, new URL(server.url).origin)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('a malformed file shows the error element, naming the problem', async () => {
+    const b = await launch();
+    try {
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      await b.page.setInputFiles('[data-testid=file-input]', { name: 'broken.trc', mimeType: 'text/plain', buffer: Buffer.from('PathFileType\t4\t(X/Y/Z)\tbroken.trc\nDataRate\n') });
+      await b.page.waitForSelector('[data-testid=error]:not([hidden])');
+      const message = await b.page.textContent('[data-testid=error]');
+      expect(message).toMatch(/^Cannot read "broken\.trc": .+/);
+      expect(await b.page.isVisible('[data-testid=error]')).toBe(true);
+      await b.page.setInputFiles('[data-testid=file-input]', { name: 'photo.trc', mimeType: 'image/png', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 13, 10, 26, 10, 0, 0]) });
+      await b.page.waitForFunction(() => /photo\.trc/.test(document.querySelector('[data-testid=error]').textContent));
+      expect(await b.page.textContent('[data-testid=error]')).toMatch(/It looks like a PNG image\./);
+      expect(await b.page.isDisabled('[data-testid=fill-button]')).toBe(true);
+    } finally {
+      await b.close();
+    }
+  });
+
+  withData('opens a trial with real gaps, fills it, shows table, viewer and chart, downloads what the CLI writes', async () => {
+    const b = await launch();
+    try {
+      const origin = new URL(server.url).origin;
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      const input = join(data, GAPPY_TRIAL);
+      expect(await openFile(b.page, input)).toMatch(/^Opened dataWithBlanksForMissingMarkers\.trc: 40 gaps/);
+      const summary = await b.page.textContent('#summary');
+      expect(summary).toMatch(/Markers40/);
+      expect(summary).toMatch(/Frames464/);
+      expect(summary).toMatch(/Rate250 Hz/);
+      expect(await b.page.locator('.gap-row').count()).toBe(40);
+
+      // clicking a gap-overview row selects the marker
+      await b.page.click('.gap-row[data-marker="3"]');
+      expect(await b.page.getAttribute('.gap-row[data-marker="3"]', 'aria-selected')).toBe('true');
+
+      expect(await b.page.inputValue('[data-testid=method-select]')).toBe('pca-r2');
+      await b.page.click('[data-testid=fill-button]');
+      const status = await waitForStatus(b.page, /filled$/);
+      const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
+      expect(fillMs).toBeGreaterThan(0);
+      results.gappyTrialFillMsBrowser = fillMs;
+      results.gappyTrialStatus = status;
+
+      const rows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) => trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)));
+      expect(rows.length).toBe(40);
+      for (const r of rows) expect(r[6]).toMatch(/^(filled|not filled: .+)$/);
+      const filledRows = rows.filter((r) => r[6] === 'filled').length;
+      expect(status).toContain(`${filledRows} filled`);
+
+      // viewer: something drawn on the WebGL canvas
+      await b.page.waitForTimeout(200);
+      const cov = await canvasCoverage(b.page);
+      expect(cov.width).toBeGreaterThan(300);
+      expect(cov.differ).toBeGreaterThan(200);
+      // charts: three uPlot canvases
+      expect(await b.page.locator('[data-testid=chart] canvas').count()).toBe(3);
+
+      // keyboard: arrows step frames, space plays and pauses
+      await b.page.click('body', { position: { x: 640, y: 10 } });
+      const label0 = await b.page.textContent('#frame-label');
+      await b.page.keyboard.press('ArrowRight');
+      await b.page.keyboard.press('ArrowRight');
+      expect(await b.page.evaluate(() => window.gapless.state.frame)).toBe(2);
+      expect(await b.page.textContent('#frame-label')).not.toBe(label0);
+      await b.page.keyboard.press(' ');
+      await b.page.waitForTimeout(300);
+      await b.page.keyboard.press(' ');
+      const frameAfterPlay = await b.page.evaluate(() => window.gapless.state.frame);
+      expect(frameAfterPlay).toBeGreaterThan(2);
+      // chart -> viewer: a click on the X chart moves the frame
+      const over = b.page.locator('[data-testid=chart] .u-over').first();
+      const box = await over.boundingBox();
+      await b.page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);
+      const frameFromChart = await b.page.evaluate(() => window.gapless.state.frame);
+      expect(frameFromChart).toBeGreaterThan(300);
+      expect(await b.page.evaluate(() => window.gapless.viewer.frame)).toBe(frameFromChart);
+
+      // downloads through Blob URLs, revoked afterwards
+      await b.page.evaluate(() => {
+        window.__blobs = { created: 0, revoked: 0 };
+        const create = URL.createObjectURL.bind(URL);
+        const revoke = URL.revokeObjectURL.bind(URL);
+        URL.createObjectURL = (o) => (window.__blobs.created++, create(o));
+        URL.revokeObjectURL = (u) => (window.__blobs.revoked++, revoke(u));
+      });
+      const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+      expect(download.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled.trc');
+      const downloaded = readFileSync(await download.path(), 'utf8');
+      const [reportDl] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=report-button]')]);
+      expect(reportDl.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled_report.json');
+      const report = JSON.parse(readFileSync(await reportDl.path(), 'utf8'));
+      expect(report.gaps.length).toBe(40);
+      expect(report.gaps[0]).toHaveProperty('status');
+      await b.page.waitForTimeout(1300);
+      expect(await b.page.evaluate(() => window.__blobs)).toEqual({ created: 2, revoked: 2 });
+
+      if (cli) {
+        const copy = join(work, 'gappy.trc');
+        writeFileSync(copy, readFileSync(input));
+        const ref = cliFill(copy);
+        const cmp = compareTables(trcValues(downloaded), trcValues(ref.text));
+        results.gappyTrialMaxDiffVsCli = cmp.maxDiff;
+        results.gappyTrialIdenticalToCli = downloaded === ref.text;
+        expect(cmp.shapeMismatch).toBe(false);
+        expect(cmp.nanMismatch).toBe(0);
+        expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+      }
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  withData('the balance trial (RKNE deleted for its last 50 %): Example button, no long task during the fill, time vs native', async () => {
+    const b = await launch({
+      initScript: () => {
+        window.__longTasks = [];
+        try {
+          new PerformanceObserver((list) => {
+            for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
+          }).observe({ type: 'longtask', buffered: true });
+        } catch (e) {
+          window.__longTasks = null;
+        }
+      },
+    });
+    try {
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      expect(await b.page.isVisible('[data-testid=example-button]')).toBe(true);
+      await b.page.click('[data-testid=example-button]');
+      expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(/^Opened OneLegBalancing_RKNE_deleted_last_50pct\.trc: 1 gap in 1 marker/);
+      await b.page.waitForTimeout(300);
+      const runs = [];
+      for (let run = 0; run < 3; run++) {
+        const t0 = await b.page.evaluate(() => performance.now());
+        await b.page.click('[data-testid=fill-button]');
+        await waitForStatus(b.page, /filled$/);
+        const t1 = await b.page.evaluate(() => performance.now());
+        const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
+        const long = (await b.page.evaluate(() => window.__longTasks)) ?? [];
+        const during = long.filter((t) => t.start + t.duration >= t0 && t.start <= t1);
+        runs.push({ fillMs, pageMs: t1 - t0, longTasksDuringFill: during });
+        // reset the status so the next wait sees a new fill
+        await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
+      }
+      const longTaskSupported = (await b.page.evaluate(() => window.__longTasks)) !== null;
+      expect(longTaskSupported).toBe(true);
+      const gapRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) => trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)));
+      expect(gapRows).toEqual([[BALANCE_MARKER, '2151', '4300', '2150', '8.9583', 'pca', 'filled']]);
+      results.balanceBrowserRuns = runs;
+      const maxLong = Math.max(0, ...runs.flatMap((r) => r.longTasksDuringFill.map((t) => t.duration)));
+      results.balanceMaxLongTaskMsDuringFill = maxLong;
+      expect(maxLong).toBeLessThanOrEqual(100);
+
+      // the same values as the CLI, and the time against the native CLI
+      const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+      const downloaded = readFileSync(await download.path(), 'utf8');
+      const { text } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
+      if (cli) {
+        const input = join(work, 'balance.trc');
+        writeFileSync(input, text);
+        const native = [cliFill(input), cliFill(input), cliFill(input)];
+        const nativeMs = Math.min(...native.map((n) => n.ms));
+        const browserMs = Math.min(...runs.map((r) => r.fillMs));
+        results.balanceNativeCliMs = nativeMs;
+        results.balanceBrowserFillMs = browserMs;
+        results.balanceBrowserOverNative = browserMs / nativeMs;
+        const cmp = compareTables(trcValues(downloaded), trcValues(native[0].text));
+        results.balanceMaxDiffVsCli = cmp.maxDiff;
+        results.balanceIdenticalToCli = downloaded === native[0].text;
+        expect(cmp.nanMismatch).toBe(0);
+        expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+        // The issue's target is <= 2x native; enforced when GAPLESS_STRICT_PERF=1
+        // (timing on a loaded CI machine is noisy).
+        if (process.env.GAPLESS_STRICT_PERF === '1') expect(browserMs).toBeLessThanOrEqual(2 * nativeMs);
+      }
+      expect(foreignRequests(b.requests, new URL(server.url).origin)).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  withData('Cancel terminates the worker, a fresh one fills afterwards', async () => {
+    const b = await launch();
+    try {
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      await openFile(b.page, join(data, GAPPY_TRIAL));
+      // Fill and Cancel in one task, so the cancel surely lands mid-fill.
+      await b.page.evaluate(() => {
+        document.querySelector('[data-testid=fill-button]').click();
+        document.querySelector('[data-testid=cancel-button]').click();
+      });
+      expect(await waitForStatus(b.page, /^Fill cancelled\.$/)).toBe('Fill cancelled.');
+      expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
+      await b.page.click('[data-testid=fill-button]');
+      expect(await waitForStatus(b.page, /filled$/)).toMatch(/filled$/);
+      expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);
+    } finally {
+      await b.close();
+    }
+  });
+
+  withData('other methods from the selector: linear, and pca2013 with picked neighbours', async () => {
+    const b = await launch();
+    try {
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      const input = join(data, GAPPY_TRIAL);
+      await openFile(b.page, input);
+      await b.page.selectOption('[data-testid=method-select]', 'linear');
+      await b.page.click('[data-testid=fill-button]');
+      await waitForStatus(b.page, /filled$/);
+      const methods = await b.page.$$eval('[data-testid=gap-table] tbody tr td:nth-child(6)', (tds) => [...new Set(tds.map((td) => td.textContent))]);
+      expect(methods).toEqual(['linear']);
+      if (cli) {
+        const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+        const copy = join(work, 'gappy-linear.trc');
+        writeFileSync(copy, readFileSync(input));
+        const ref = cliFill(copy, ['--method', 'linear']);
+        const cmp = compareTables(trcValues(readFileSync(await download.path(), 'utf8')), trcValues(ref.text));
+        expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+        expect(cmp.nanMismatch).toBe(0);
+      }
+      await b.page.selectOption('[data-testid=method-select]', 'pca2013');
+      expect(await b.page.isVisible('#p-near')).toBe(true);
+      await b.page.selectOption('#p-near', ['RASI', 'LASI']);
+      await b.page.selectOption('#p-second', ['RPSI']);
+      await b.page.click('[data-testid=fill-button]');
+      await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
+      await b.page.click('[data-testid=fill-button]');
+      await waitForStatus(b.page, /(filled|failed\.)$/);
+      expect(await b.page.isVisible('[data-testid=error]')).toBe(false);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('works offline after one visit (service worker), from the sub-path', async () => {
+    const own = await startServer({ root: dist, prefix: '/intranet/tools/gapless/' });
+    const b = await launch();
+    try {
+      await b.page.goto(own.url);
+      await waitForStatus(b.page, /^Ready/);
+      await b.page.evaluate(async () => {
+        await navigator.serviceWorker.ready;
+        if (!navigator.serviceWorker.controller) {
+          await new Promise((ok) => navigator.serviceWorker.addEventListener('controllerchange', ok, { once: true }));
+        }
+      });
+      await own.close();
+      await b.page.reload();
+      await waitForStatus(b.page, /^Ready/);
+      const trc =
+        'PathFileType\t4\t(X/Y/Z)\toffline.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
+        '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
+        [0, 1, 2, 3, 4].map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`).join('\n') + '\n';
+      await b.page.setInputFiles('[data-testid=file-input]', { name: 'offline.trc', mimeType: 'text/plain', buffer: Buffer.from(trc) });
+      await waitForStatus(b.page, /^Opened/);
+      await b.page.selectOption('[data-testid=method-select]', 'linear');
+      await b.page.click('[data-testid=fill-button]');
+      expect(await waitForStatus(b.page, /filled$/)).toMatch(/1 of 1 gaps filled$/);
+    } finally {
+      await b.close();
+      await own.close().catch(() => {});
+    }
+  });
+});
+
+describe('dist-single/gapless.html from file://', () => {
+  it('opens from the disk, fills in a blob worker, draws, and makes no request', async () => {
+    if (!existsSync(single)) throw new Error('dist-single/gapless.html is missing: run `npm run build`');
+    const b = await launch();
+    try {
+      await b.page.goto(pathToFileURL(single).href);
+      await waitForStatus(b.page, /^Ready/, 60000);
+      expect(await b.page.isHidden('[data-testid=example-button]')).toBe(true);
+      if (data) {
+        await openFile(b.page, join(data, GAPPY_TRIAL));
+        await b.page.click('[data-testid=fill-button]');
+        await waitForStatus(b.page, /filled$/);
+        expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);
+        await b.page.waitForTimeout(200);
+        expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
+        const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+        expect(download.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled.trc');
+        if (cli) {
+          const copy = join(work, 'gappy-single.trc');
+          writeFileSync(copy, readFileSync(join(data, GAPPY_TRIAL)));
+          const cmp = compareTables(trcValues(readFileSync(await download.path(), 'utf8')), trcValues(cliFill(copy).text));
+          expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+        }
+      }
+      expect(foreignRequests(b.requests, 'file')).toEqual([]);
+      expect(b.errors).toEqual([]);
+      results.singleFileStatus = await statusText(b.page);
+    } finally {
+      await b.close();
+    }
+  });
+});

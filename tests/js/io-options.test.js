@@ -1,0 +1,98 @@
+import { describe, expect, it } from 'vitest';
+import { buildReport, filledName, gapRows, reportName } from '../../web/src/io.js';
+import { buildFillOptions, parameterGroups, suggestNeighbours } from '../../web/src/options.js';
+import { chooseUpAxis, mmPerUnit, robustBounds } from '../../web/src/geometry.js';
+
+const trial = {
+  markers: ['A', 'B'],
+  rate: 100,
+  units: 'mm',
+  numFrames: 10,
+  frameNumbers: Float64Array.from({ length: 10 }, (_, i) => i + 11),
+};
+const report = {
+  gaps: [
+    { marker: 1, start: 2, end: 4, method: 'pca', filled: true, reason: '' },
+    { marker: 0, start: 0, end: 0, method: 'linear', filled: false, reason: 'not filled: needs data on both sides' },
+  ],
+  warnings: [],
+  filledCount: 1,
+  unfilledCount: 1,
+};
+
+describe('names and report', () => {
+  it('names the outputs after the input', () => {
+    expect(filledName('walk.trc', 'trc')).toBe('walk_filled.trc');
+    expect(filledName('my.walk.csv', 'csv')).toBe('my.walk_filled.csv');
+    expect(filledName('', 'trc')).toBe('trial_filled.trc');
+    expect(reportName('walk.trc')).toBe('walk_filled_report.json');
+  });
+
+  it('gap rows use the file\'s frame numbers and say why a gap was not filled', () => {
+    const rows = gapRows(trial, report);
+    expect(rows[0]).toMatchObject({ marker: 'B', firstFrame: 13, lastFrame: 15, frames: 3, seconds: 0.03, method: 'pca', status: 'filled' });
+    expect(rows[1].status).toBe('not filled: needs data on both sides');
+  });
+
+  it('the JSON report lists every gap', () => {
+    const r = buildReport({ fileName: 'walk.trc', outputName: 'walk_filled.trc', trial, result: { report }, options: { method: 'pca' }, fillMs: 12.345 });
+    expect(r.gaps.length).toBe(2);
+    expect(r.gaps[0]).toEqual({ marker: 'B', firstFrame: 13, lastFrame: 15, frames: 3, seconds: 0.03, method: 'pca', status: 'filled' });
+    expect(r.fillMs).toBe(12.3);
+    expect(JSON.parse(JSON.stringify(r))).toEqual(r);
+  });
+});
+
+describe('fill options', () => {
+  it('defaults to PCA R2', () => {
+    expect(buildFillOptions('pca-r2')).toEqual({ method: 'pca', strategy: 'r2', sigmaMm: 200, gappedWeight: 0.02, minCumSv: 0.99, basis: 'reference', distalThreshold: 0.5 });
+    expect(buildFillOptions('nonsense').method).toBe('pca');
+  });
+
+  it('pca2013 carries the neighbour lists and weights', () => {
+    expect(buildFillOptions('pca2013', { near: ['A'], second: ['B', 'C'], nearWeight: '8', numPcs: '12' })).toEqual({
+      method: 'pca2013', near: ['A'], second: ['B', 'C'], nearWeight: 8, secondWeight: 5, numPcs: 12,
+    });
+    expect(buildFillOptions('linear')).toEqual({ method: 'linear' });
+    expect(parameterGroups('pca-r1')).toEqual(['pca']);
+    expect(parameterGroups('spline')).toEqual([]);
+  });
+
+  it('suggests the nearest markers as neighbours', () => {
+    // marker 0 at x=0, 1 at x=10, 2 at x=20, 3 at x=5, over 3 frames
+    const xs = [0, 10, 20, 5];
+    const xyz = new Float64Array(3 * 4 * 3);
+    for (let f = 0; f < 3; f++) xs.forEach((x, i) => (xyz[(f * 4 + i) * 3] = x));
+    expect(suggestNeighbours(xyz, 4, 3, 0, 1, 2)).toEqual({ near: [3], second: [1, 2] });
+  });
+});
+
+describe('geometry', () => {
+  function standing(upAxis, frames = 50) {
+    // 4 markers: feet at 0, knees at 500, hip 900, head 1700 along the up axis;
+    // the body walks 3 m along a horizontal axis over the trial.
+    const heights = [0, 500, 900, 1700];
+    const xyz = new Float64Array(frames * 4 * 3);
+    for (let f = 0; f < frames; f++) {
+      heights.forEach((h, i) => {
+        const p = (f * 4 + i) * 3;
+        xyz[p] = (3000 * f) / frames + (i % 2) * 100;
+        xyz[p + (upAxis === 'z' ? 2 : 1)] = h;
+        xyz[p + (upAxis === 'z' ? 1 : 2)] = (i % 2) * 150;
+      });
+    }
+    return xyz;
+  }
+  it('chooses Y-up or Z-up from the body\'s height', () => {
+    expect(chooseUpAxis(standing('y'), 4, 50)).toBe('y');
+    expect(chooseUpAxis(standing('z'), 4, 50)).toBe('z');
+  });
+  it('units and bounds', () => {
+    expect(mmPerUnit('m')).toBe(1000);
+    expect(mmPerUnit('mm')).toBe(1);
+    expect(mmPerUnit('cm')).toBe(10);
+    const b = robustBounds(new Float64Array([NaN, NaN, NaN, 1, 2, 3, 4, 5, 6]));
+    expect(b.min).toEqual([1, 2, 3]);
+    expect(b.max).toEqual([4, 5, 6]);
+  });
+});

@@ -1,0 +1,192 @@
+// The worker protocol without a Worker: the handler with a fake engine, and
+// the page-side client over a fake worker that runs the same handler.
+import { describe, expect, it, vi } from 'vitest';
+import { CancelledError, GaplessClient, createHandler } from '../../web/src/protocol.js';
+
+// 3 markers x 4 frames; marker 2 missing in frames 1..2.
+function fakeTrial() {
+  const m = 3;
+  const n = 4;
+  const xyz = new Float64Array(m * n * 3).map((_, i) => i);
+  for (const f of [1, 2]) xyz.fill(NaN, (f * m + 2) * 3, (f * m + 3) * 3);
+  return {
+    ok: true,
+    markers: ['LASI', 'RASI', 'LPSI'],
+    rate: 100,
+    units: 'mm',
+    format: 'trc',
+    extension: 'trc',
+    numFrames: n,
+    frameNumbers: new Float64Array([1, 2, 3, 4]),
+    times: new Float64Array([0, 0.01, 0.02, 0.03]),
+    xyz,
+    gaps: [{ marker: 2, start: 1, end: 2, length: 2 }],
+    missingFraction: 2 / 12,
+    warnings: [],
+  };
+}
+
+function fakeEngine() {
+  return {
+    version: () => 'test',
+    parse: vi.fn((bytes) => {
+      if (new TextDecoder().decode(bytes).startsWith('bad')) throw new Error('line 1: not a TRC header');
+      return fakeTrial();
+    }),
+    fill: vi.fn((bytes, options, progress) => {
+      if (options.method === 'boom') throw new Error('unknown method "boom"');
+      progress(1, 2, 'LPSI');
+      progress(2, 2, 'RASI');
+      const xyz = fakeTrial().xyz.map((v) => (Number.isNaN(v) ? 7 : v));
+      return {
+        ok: true,
+        xyz,
+        report: { gaps: [{ marker: 2, start: 1, end: 2, method: 'pca', filled: true, reason: '' }], warnings: [], filledCount: 1, unfilledCount: 0 },
+        output: 'filled text',
+        extension: 'trc',
+        timings: { parseMs: 1, fillMs: 2, writeMs: 3 },
+      };
+    }),
+  };
+}
+
+function collect() {
+  const sent = [];
+  const post = (msg, transfer = []) => sent.push({ msg, transfer });
+  return { sent, post };
+}
+
+const bytes = (s) => new TextEncoder().encode(s);
+
+describe('createHandler (worker side)', () => {
+  it('init replies ready with the module version', async () => {
+    const handle = createHandler(async () => fakeEngine());
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'init' }, post);
+    expect(sent[0].msg).toEqual({ id: 1, type: 'ready', version: 'test' });
+  });
+
+  it('open replies with the trial, a skeleton and an up axis, transferring the arrays', async () => {
+    const handle = createHandler(async () => fakeEngine());
+    const { sent, post } = collect();
+    await handle({ id: 2, type: 'open', name: 'a.trc', bytes: bytes('PathFileType') }, post);
+    const { msg, transfer } = sent[0];
+    expect(msg.type).toBe('opened');
+    expect(msg.trial.markers).toEqual(['LASI', 'RASI', 'LPSI']);
+    expect(msg.skeleton.edges.length).toBeGreaterThan(0);
+    expect(['y', 'z']).toContain(msg.upAxis);
+    expect(transfer).toContain(msg.trial.xyz.buffer);
+  });
+
+  it('fill streams progress per gapped marker, then the result with the time taken', async () => {
+    const engine = fakeEngine();
+    const handle = createHandler(async () => engine);
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'open', name: 'a.trc', bytes: bytes('PathFileType') }, post);
+    await handle({ id: 2, type: 'fill', options: { method: 'pca' } }, post);
+    const replies = sent.slice(1).map((s) => s.msg);
+    expect(replies.map((r) => r.type)).toEqual(['progress', 'progress', 'filled']);
+    expect(replies[0]).toEqual({ id: 2, type: 'progress', done: 1, total: 2, marker: 'LPSI' });
+    const filled = replies[2];
+    expect(new TextDecoder().decode(filled.outputBytes)).toBe('filled text');
+    expect(filled.fillMs).toBeGreaterThanOrEqual(0);
+    expect(filled.report.filledCount).toBe(1);
+    expect(sent[3].transfer).toContain(filled.xyz.buffer);
+    // the worker kept the opened bytes: fill did not need them again
+    expect(new TextDecoder().decode(engine.fill.mock.calls[0][0])).toBe('PathFileType');
+  });
+
+  it('errors become error replies with the message', async () => {
+    const handle = createHandler(async () => fakeEngine());
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'fill', options: {} }, post);
+    expect(sent[0].msg).toEqual({ id: 1, type: 'error', message: 'no file is open' });
+    await handle({ id: 2, type: 'open', name: 'x', bytes: bytes('bad') }, post);
+    expect(sent[1].msg).toEqual({ id: 2, type: 'error', message: 'line 1: not a TRC header' });
+    await handle({ id: 3, type: 'open', name: 'x', bytes: bytes('PathFileType') }, post);
+    await handle({ id: 4, type: 'fill', options: { method: 'boom' } }, post);
+    expect(sent.at(-1).msg).toEqual({ id: 4, type: 'error', message: 'unknown method "boom"' });
+    await handle({ id: 5, type: 'nope' }, post);
+    expect(sent.at(-1).msg.message).toMatch(/unknown request type/);
+  });
+
+  it('a failing engine load is reported on every request', async () => {
+    const handle = createHandler(async () => {
+      throw new Error('wasm: CompileError');
+    });
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'init' }, post);
+    expect(sent[0].msg).toEqual({ id: 1, type: 'error', message: 'wasm: CompileError' });
+  });
+});
+
+// A Worker stand-in that runs the real handler asynchronously.
+class FakeWorker {
+  static instances = [];
+  constructor(engine = fakeEngine(), { slowFill = false } = {}) {
+    this.handle = createHandler(async () => engine);
+    this.slowFill = slowFill;
+    this.terminated = false;
+    FakeWorker.instances.push(this);
+  }
+  postMessage(msg) {
+    if (this.terminated) return;
+    if (msg.type === 'fill' && this.slowFill) return; // never answers: a long fill
+    setTimeout(() => this.handle(structuredClone(msg), (reply) => !this.terminated && this.onmessage?.({ data: reply })), 0);
+  }
+  terminate() {
+    this.terminated = true;
+  }
+}
+
+describe('GaplessClient (page side)', () => {
+  it('opens and fills, routing progress to the caller', async () => {
+    const client = new GaplessClient(() => new FakeWorker());
+    await client.ready;
+    const opened = await client.open('a.trc', bytes('PathFileType'));
+    expect(opened.trial.numFrames).toBe(4);
+    const progress = [];
+    const filled = await client.fill({ method: 'pca' }, (p) => progress.push(`${p.done}/${p.total} ${p.marker}`));
+    expect(progress).toEqual(['1/2 LPSI', '2/2 RASI']);
+    expect(filled.type).toBe('filled');
+    client.dispose();
+  });
+
+  it('rejects with the worker\'s message', async () => {
+    const client = new GaplessClient(() => new FakeWorker());
+    await expect(client.open('x', bytes('bad'))).rejects.toThrow('line 1: not a TRC header');
+    client.dispose();
+  });
+
+  it('cancel terminates the worker, rejects the pending fill and starts a fresh worker', async () => {
+    FakeWorker.instances = [];
+    const client = new GaplessClient(() => new FakeWorker(fakeEngine(), { slowFill: true }));
+    await client.open('a.trc', bytes('PathFileType'));
+    const pending = client.fill({});
+    client.cancel();
+    await expect(pending).rejects.toBeInstanceOf(CancelledError);
+    expect(FakeWorker.instances.length).toBe(2);
+    expect(FakeWorker.instances[0].terminated).toBe(true);
+    expect(FakeWorker.instances[1].terminated).toBe(false);
+    await client.ready; // the new worker answers
+    client.dispose();
+  });
+
+  it('keeps its own copy of the bytes (they can be sent again after a respawn)', async () => {
+    const client = new GaplessClient(() => new FakeWorker());
+    const data = bytes('PathFileType');
+    await client.open('a.trc', data);
+    expect(new TextDecoder().decode(data)).toBe('PathFileType');
+    client.dispose();
+  });
+
+  it('a worker that fails to start rejects what is pending', async () => {
+    const client = new GaplessClient(() => ({
+      postMessage() {
+        setTimeout(() => this.onerror?.({ message: 'SyntaxError in worker.js' }), 0);
+      },
+      terminate() {},
+    }));
+    await expect(client.ready).rejects.toThrow('worker failed: SyntaxError in worker.js');
+  });
+});
