@@ -12,3 +12,4 @@ target_compile_definitions(gapless_tests PRIVATE
   GAPLESS_DEFAULT_DATA="${GAPLESS_DEFAULT_DATA}"
   GAPLESS_CLI_PATH="$<TARGET_FILE:gapless>")
 gtest_discover_tests(gapless_tests DISCOVERY_TIMEOUT 60)
+add_dependencies(gapless_tests gapless)

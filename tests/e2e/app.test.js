@@ -2,7 +2,7 @@
 // dist/ served on 127.0.0.1 (also under a sub-path) and the single-file page
 // from file://. Real recordings from ../shared/data; tests needing them skip
 // (saying so) only when that directory is absent.
-import { execFileSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -39,11 +39,14 @@ afterAll(async () => {
   }
 });
 
+// The CLI's exit codes: 0 all filled, 3 filled but some gaps left unfilled.
 function cliFill(inputPath, extraArgs = []) {
   const out = `${inputPath}.cli-out`;
   const t0 = performance.now();
-  execFileSync(cli, ['fill', inputPath, '-o', out, ...extraArgs], { stdio: 'pipe' });
-  return { text: readFileSync(out, 'utf8'), ms: performance.now() - t0 };
+  const r = spawnSync(cli, ['fill', inputPath, '-o', out, ...extraArgs], { stdio: 'pipe' });
+  const ms = performance.now() - t0;
+  if (r.status !== 0 && r.status !== 3) throw new Error(`gapless fill failed (${r.status}): ${r.stderr}`);
+  return { text: readFileSync(out, 'utf8'), ms };
 }
 
 function foreignRequests(requests, allowedOrigin) {

@@ -1,0 +1,147 @@
+// The gapless command line: exact spellings, exit codes, messages, outputs.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "io.h"
+#include "synthetic.h"
+#include "test_data.h"
+
+namespace gapless {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(GAPLESS_CLI_PATH) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/gapless-cli-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    tmp_ = tmpl;
+  }
+  void TearDown() override { std::system(("rm -rf " + tmp_).c_str()); }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = tmp_ + "/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+  // A small TRC with one interior gap and one gap at the end.
+  std::string gapped_trc() {
+    Trial t = testing::synthetic_trial(300, 8, 21);
+    testing::punch(t, 2, 100, 140);
+    testing::punch(t, 5, 250, 299);
+    t.source.format = Format::Trc;
+    Result<std::string> text = write_trc(t);
+    EXPECT_TRUE(text.ok()) << text.error();
+    return write("in.trc", *text);
+  }
+  std::string tmp_;
+};
+
+TEST_F(Cli, InfoJsonHasTheDocumentedKeys) {
+  const std::string in = gapped_trc();
+  CliRun r = run_cli("info " + in + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* key : {"\"markers\":[\"M1\"", "\"frames\":300", "\"rate\":100",
+                          "\"units\":\"mm\"", "\"gaps\":["})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+  EXPECT_NE(r.out.find("{\"marker\":\"M3\",\"start\":100,\"end\":140}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"marker\":\"M6\",\"start\":250,\"end\":299}"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, FillWritesTheInputFormatAndKeepsMeasuredSamples) {
+  const std::string in = gapped_trc(), out = tmp_ + "/out.trc";
+  CliRun r = run_cli("fill " + in + " -o " + out + " --report " + tmp_ + "/report.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 of 2 gaps filled"), std::string::npos) << r.out;
+  Result<Trial> before = read_trial(testing::read_file(in));
+  Result<Trial> after = read_trial(testing::read_file(out));
+  ASSERT_TRUE(before.ok() && after.ok());
+  EXPECT_EQ(after->markers, before->markers);
+  for (size_t i = 0; i < before->xyz.size(); ++i) {
+    if (std::isnan(before->xyz[i])) EXPECT_TRUE(std::isfinite(after->xyz[i]));
+    else ASSERT_EQ(before->xyz[i], after->xyz[i]);
+  }
+  const std::string report = testing::read_file(tmp_ + "/report.json");
+  EXPECT_NE(report.find("\"status\":\"filled\""), std::string::npos) << report;
+}
+
+TEST_F(Cli, UnfillableGapsExitThreeAndSayWhy) {
+  const std::string in = gapped_trc(), out = tmp_ + "/out.trc";
+  CliRun r = run_cli("fill " + in + " -o " + out + " --method spline");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("not filled: needs data on both sides"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 of 2 gaps filled"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, BadUsageExitsTwoWithOneLineReason) {
+  const std::string in = gapped_trc(), out = tmp_ + "/out.trc";
+  EXPECT_EQ(run_cli("fill " + in).code, 2);
+  CliRun r = run_cli("fill " + in + " -o " + out + " --method cubic");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown method 'cubic'"), std::string::npos) << r.out;
+  r = run_cli("fill " + in + " -o " + out + " --sigma abc");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--sigma expects a number"), std::string::npos) << r.out;
+  r = run_cli("fill " + in + " -o " + out + " --method pca2013 --near NOPE");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown neighbour marker 'NOPE'"), std::string::npos) << r.out;
+  EXPECT_EQ(run_cli("frobnicate").code, 2);
+}
+
+TEST_F(Cli, BadInputExitsOneNamingTheLineAndLeavesNoOutput) {
+  std::string text = testing::read_file(gapped_trc());
+  const size_t pos = text.find("\n", text.find("\n\n") + 2);  // second data row
+  size_t cell = pos;
+  for (int tabs = 0; tabs < 3; ++tabs) cell = text.find('\t', cell + 1);  // 2nd coordinate
+  text.insert(cell + 1, "abc");
+  const std::string in = write("bad.trc", text), out = tmp_ + "/out.trc";
+  CliRun r = run_cli("fill " + in + " -o " + out);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("line 8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a number"), std::string::npos) << r.out;
+  EXPECT_NE(access(out.c_str(), F_OK), 0) << "no output may be written for bad input";
+  EXPECT_EQ(run_cli("info " + tmp_ + "/does-not-exist.trc").code, 1);
+}
+
+TEST_F(Cli, EvaluateRunsThePapersProtocol) {
+  GAPLESS_REQUIRE_DATA(dir);
+  const std::string trial = dir + "/federolf2013/OneLegBalancing_18seconds_noGaps.trc";
+  CliRun r = run_cli("evaluate " + trial + " --marker LSHO --keep-frames 2150 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"compared\":2150"), std::string::npos) << r.out;
+  const size_t at = r.out.find("\"mean_euclidean\":");
+  ASSERT_NE(at, std::string::npos);
+  const double mean = std::stod(r.out.substr(at + 17));
+  EXPECT_GT(mean, 0.0);
+  EXPECT_LT(mean, 3.0);  // the paper: < 0.5 mm per axis for LSHO at 50 %
+  r = run_cli("evaluate " + trial + " --marker LKNE --keep-frames 2150 --method pca2013 --near LTIB,LTHI "
+          "--second LANK,LASIS");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("euclidean distance: mean"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("% ROM"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace gapless
