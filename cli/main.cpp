@@ -1,6 +1,8 @@
 // gapless: the command-line tool over the core (info, fill, evaluate).
 // Exit codes: 0 ok, 1 bad input (unreadable or malformed file, write failure),
 // 2 bad usage or options, 3 fill finished but some gaps were left unfilled.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -27,7 +29,9 @@ const char* kUsageText =
     "  gapless fill FILE -o OUT [fill options] [--report REPORT.json]\n"
     "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
     "fill options:\n"
-    "  --method pca|pca2013|linear|spline   (default pca)\n"
+    "  --method auto|pca|pca2013|linear|spline|rigid|pattern   (default auto)\n"
+    "  --no-validate                        (skip self-validation; auto always validates)\n"
+    "  --seed N                             (self-validation positions; default 1)\n"
     "  --strategy r1|r2                     (pca; default r2)\n"
     "  --near A,B  --second C,D             (pca2013 neighbours: weights 10 and 5)\n"
     "  --sigma MM                           (pca distance weight scale; default 200 mm)\n"
@@ -100,12 +104,20 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
 
 const std::vector<std::string> kFillFlags = {
     "--method", "--strategy", "--near", "--second", "--sigma", "--gapped-weight",
-    "--distal-threshold", "--min-cum-sv", "--pcs", "--basis", "--signs"};
+    "--distal-threshold", "--min-cum-sv", "--pcs", "--basis", "--signs", "--seed"};
 
-FillOptions fill_options(const Args& a) {
+FillOptions fill_options(const Args& a, Method default_method) {
   FillOptions o;
+  o.method = default_method;
   if (a.has("--method") && !parse_method(a.get("--method"), &o.method))
-    throw UsageError{"unknown method '" + a.get("--method") + "' (pca, pca2013, linear, spline)"};
+    throw UsageError{"unknown method '" + a.get("--method") +
+                     "' (auto, pca, pca2013, linear, spline, rigid, pattern)"};
+  o.validate = !a.has("--no-validate");
+  if (a.has("--seed")) {
+    const double n = parse_number("--seed", a.get("--seed"));
+    if (n < 0 || n != static_cast<unsigned>(n)) throw UsageError{"--seed expects a whole number"};
+    o.seed = static_cast<unsigned>(n);
+  }
   if (a.has("--strategy")) {
     const std::string s = a.get("--strategy");
     if (s == "r1" || s == "R1") o.strategy = Strategy::R1;
@@ -245,7 +257,19 @@ std::string report_json(const Trial& t, const FillReport& r, const FillOptions& 
     s << (i ? "," : "") << "{\"marker\":" << json_string(t.markers[g.gap.marker])
       << ",\"start\":" << g.gap.start << ",\"end\":" << g.gap.end
       << ",\"length\":" << g.gap.length() << ",\"method\":" << json_string(method_name(g.method))
-      << ",\"status\":" << json_string(g.filled ? "filled" : g.reason) << "}";
+      << ",\"status\":" << json_string(g.filled ? "filled" : g.reason)
+      << ",\"jump_start\":" << json_number(g.jump_start)
+      << ",\"jump_end\":" << json_number(g.jump_end) << ",\"expected\":[";
+    for (size_t k = 0; k < g.expected.size(); ++k) {
+      const MethodScore& e = g.expected[k];
+      s << (k ? "," : "") << "{\"method\":" << json_string(method_name(e.method));
+      if (e.simulated > 0)
+        s << ",\"mean_error\":" << json_number(e.mean_error)
+          << ",\"max_error\":" << json_number(e.max_error) << ",\"simulated\":" << e.simulated
+          << ",\"length\":" << e.length;
+      s << "}";
+    }
+    s << "]}";
   }
   s << "],\"warnings\":[";
   for (size_t i = 0; i < r.warnings.size(); ++i) s << (i ? "," : "") << json_string(r.warnings[i]);
@@ -253,14 +277,71 @@ std::string report_json(const Trial& t, const FillReport& r, const FillOptions& 
   return s.str();
 }
 
+const MethodScore* score_of(const GapResult& g, Method m) {
+  for (const MethodScore& s : g.expected)
+    if (s.method == m && s.simulated > 0) return &s;
+  return nullptr;
+}
+
+std::string fmt(double v, const char* f = "%.2f") {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Per gap, then the expected error against gap length per method: the paper's
+// Figure 7 for this trial, from self-validation.
+void print_summary(const Trial& t, const FillReport& r) {
+  std::printf("%-20s %7s %7s %7s  %-8s %9s %9s %6s %6s  %s\n", "marker", "start", "end", "length",
+              "method", "exp.mean", "exp.max", "jump<", "jump>", "status");
+  for (const GapResult& g : r.gaps) {
+    const MethodScore* s = score_of(g, g.method);
+    std::printf("%-20s %7d %7d %7d  %-8s %9s %9s %6s %6s  %s\n", t.markers[g.gap.marker].c_str(),
+                g.gap.start, g.gap.end, g.gap.length(), method_name(g.method),
+                s ? fmt(s->mean_error).c_str() : "-", s ? fmt(s->max_error).c_str() : "-",
+                fmt(g.jump_start, "%.1f").c_str(), fmt(g.jump_end, "%.1f").c_str(),
+                g.filled ? "filled" : g.reason.c_str());
+  }
+  std::printf("%d of %zu gaps filled\n", r.filled_count(), r.gaps.size());
+  std::vector<Method> methods;
+  for (const GapResult& g : r.gaps)
+    for (const MethodScore& s : g.expected)
+      if (std::find(methods.begin(), methods.end(), s.method) == methods.end())
+        methods.push_back(s.method);
+  if (methods.empty()) return;
+  std::printf("\nexpected mean error (%s) by gap length, from self-validation on this trial:\n",
+              t.units.c_str());
+  const int edges[] = {0, 10, 50, 200, 1 << 30};
+  const char* labels[] = {"1-10", "11-50", "51-200", ">200"};
+  std::printf("%-8s", "frames");
+  for (Method m : methods) std::printf(" %9s", method_name(m));
+  std::printf("\n");
+  for (int b = 0; b < 4; ++b) {
+    std::vector<double> sum(methods.size(), 0);
+    std::vector<int> n(methods.size(), 0);
+    for (const GapResult& g : r.gaps)
+      if (g.gap.length() > edges[b] && g.gap.length() <= edges[b + 1])
+        for (size_t k = 0; k < methods.size(); ++k)
+          if (const MethodScore* s = score_of(g, methods[k])) sum[k] += s->mean_error, ++n[k];
+    bool any = false;
+    for (int c : n) any |= c > 0;
+    if (!any) continue;
+    std::printf("%-8s", labels[b]);
+    for (size_t k = 0; k < methods.size(); ++k)
+      std::printf(" %9s", n[k] ? fmt(sum[k] / n[k]).c_str() : "-");
+    std::printf("\n");
+  }
+}
+
 int cmd_fill(int argc, char** argv) {
   std::vector<std::string> valued = kFillFlags;
   valued.push_back("-o");
   valued.push_back("--report");
-  Args a = parse_args(argc, argv, {}, valued);
+  Args a = parse_args(argc, argv, {"--no-validate"}, valued);
   if (a.positional.size() != 1) throw UsageError{"fill takes one FILE"};
   if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
-  const FillOptions opt = fill_options(a);
+  const FillOptions opt = fill_options(a, Method::Auto);
   Trial t;
   int code = 0;
   if (!read_input(a.positional[0], &t, &code)) return code;
@@ -273,11 +354,7 @@ int cmd_fill(int argc, char** argv) {
   if (!write_atomically(a.get("-o"), *out, &error)) return fail(kBadInput, error);
   if (a.has("--report") && !write_atomically(a.get("--report"), report_json(t, *r, opt), &error))
     return fail(kBadInput, error);
-  std::printf("%-24s %8s %8s %8s  %-8s %s\n", "marker", "start", "end", "length", "method", "status");
-  for (const GapResult& g : r->gaps)
-    std::printf("%-24s %8d %8d %8d  %-8s %s\n", t.markers[g.gap.marker].c_str(), g.gap.start,
-                g.gap.end, g.gap.length(), method_name(g.method), g.filled ? "filled" : g.reason.c_str());
-  std::printf("%d of %zu gaps filled\n", r->filled_count(), r->gaps.size());
+  print_summary(t, *r);
   return r->unfilled_count() > 0 ? kUnfilled : kOk;
 }
 
@@ -285,13 +362,13 @@ int cmd_evaluate(int argc, char** argv) {
   std::vector<std::string> valued = kFillFlags;
   valued.push_back("--marker");
   valued.push_back("--keep-frames");
-  Args a = parse_args(argc, argv, {"--json"}, valued);
+  Args a = parse_args(argc, argv, {"--json", "--no-validate"}, valued);
   if (a.positional.size() != 1) throw UsageError{"evaluate takes one FILE"};
   if (!a.has("--marker") || !a.has("--keep-frames"))
     throw UsageError{"evaluate needs --marker NAME and --keep-frames N"};
   const double keep = parse_number("--keep-frames", a.get("--keep-frames"));
   if (keep != static_cast<int>(keep)) throw UsageError{"--keep-frames expects a whole number"};
-  const FillOptions opt = fill_options(a);
+  const FillOptions opt = fill_options(a, Method::Auto);
   Trial t;
   int code = 0;
   if (!read_input(a.positional[0], &t, &code)) return code;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "donor_fill.h"
 #include "interpolate.h"
 #include "pca_fill.h"
+#include "validate.h"
 
 namespace gapless {
 
@@ -22,12 +25,16 @@ const char* method_name(Method method) {
     case Method::Pca2013: return "pca2013";
     case Method::Linear: return "linear";
     case Method::Spline: return "spline";
+    case Method::Rigid: return "rigid";
+    case Method::Pattern: return "pattern";
+    case Method::Auto: return "auto";
   }
   return "?";
 }
 
 bool parse_method(const std::string& text, Method* method) {
-  for (Method m : {Method::Pca, Method::Pca2013, Method::Linear, Method::Spline})
+  for (Method m : {Method::Pca, Method::Pca2013, Method::Linear, Method::Spline, Method::Rigid,
+                   Method::Pattern, Method::Auto})
     if (text == method_name(m)) {
       *method = m;
       return true;
@@ -36,6 +43,8 @@ bool parse_method(const std::string& text, Method* method) {
 }
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string check_options(const FillOptions& o) {
   if (!(o.sigma_mm > 0) || !std::isfinite(o.sigma_mm)) return "sigma must be a positive number of mm";
@@ -46,7 +55,123 @@ std::string check_options(const FillOptions& o) {
   if (!(o.min_cum_sv > 0 && o.min_cum_sv <= 1)) return "min-cum-sv must be in (0, 1]";
   if (o.num_pcs < 1) return "the number of PCs must be at least 1";
   if (!(o.near_weight > 0) || !(o.second_weight > 0)) return "neighbour weights must be positive";
+  if (o.validation_positions < 1 || o.validation_positions > 20)
+    return "validation positions must be between 1 and 20";
   return "";
+}
+
+// Only the coordinates: what the fills read and write.
+Trial light_copy(const Trial& t) {
+  Trial c;
+  c.markers = t.markers;
+  c.units = t.units;
+  c.rate = t.rate;
+  c.xyz = t.xyz;
+  return c;
+}
+
+GapResult result_for(const Gap& gap, Method method, const std::string& reason) {
+  GapResult r;
+  r.gap = gap;
+  r.method = method;
+  r.filled = reason.empty();
+  if (!r.filled) r.reason = "not filled: " + reason;
+  return r;
+}
+
+// Typical frame-to-frame step of each marker: the median over consecutive
+// measured frames.
+std::vector<double> typical_steps(const Trial& t) {
+  const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
+  std::vector<double> out(markers, kNaN);
+  const int stride = std::max(1, frames / 20000);
+  for (int m = 0; m < markers; ++m) {
+    std::vector<double> steps;
+    for (int f = 1; f < frames; f += stride) {
+      if (t.missing(f, m) || t.missing(f - 1, m)) continue;
+      double e2 = 0;
+      for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f, m, a) - t.at(f - 1, m, a), 2);
+      steps.push_back(std::sqrt(e2));
+    }
+    if (steps.empty()) continue;
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    out[m] = steps[steps.size() / 2];
+  }
+  return out;
+}
+
+void set_jumps(const Trial& t, const std::vector<double>& typical, GapResult& r) {
+  r.jump_start = r.jump_end = kNaN;
+  if (!r.filled) return;
+  const int m = r.gap.marker;
+  auto step = [&](int f0, int f1) {
+    double e2 = 0;
+    for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f1, m, a) - t.at(f0, m, a), 2);
+    const double ref = typical[m] > 0 ? typical[m] : kNaN;
+    return std::sqrt(e2) / ref;
+  };
+  if (!r.gap.at_start) r.jump_start = step(r.gap.start - 1, r.gap.start);
+  if (!r.gap.at_end) r.jump_end = step(r.gap.end, r.gap.end + 1);
+}
+
+// The candidate with the lowest expected mean error, in order of preference.
+std::vector<Method> preference(const std::vector<MethodScore>& scores, const Gap& gap) {
+  std::vector<MethodScore> s;
+  for (const MethodScore& m : scores)
+    if (m.simulated > 0) s.push_back(m);
+  std::stable_sort(s.begin(), s.end(), [](const MethodScore& a, const MethodScore& b) {
+    return a.mean_error < b.mean_error;
+  });
+  std::vector<Method> order;
+  for (const MethodScore& m : s) order.push_back(m.method);
+  // Unvalidated fallbacks: splines win on short gaps (Federolf 2013, Fig. 7).
+  const std::vector<Method> fallback =
+      gap.length() <= 10 ? std::vector<Method>{Method::Spline, Method::Pca, Method::Rigid,
+                                               Method::Pattern, Method::Linear}
+                         : std::vector<Method>{Method::Pca, Method::Rigid, Method::Pattern,
+                                               Method::Spline, Method::Linear};
+  for (Method m : fallback)
+    if (std::find(order.begin(), order.end(), m) == order.end()) order.push_back(m);
+  return order;
+}
+
+Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::vector<Gap>& gaps,
+                             const DonorStats& stats, const ProgressFn& progress) {
+  const std::vector<std::vector<MethodScore>> scores =
+      self_validate(trial, gaps, auto_candidates(), opt, stats, progress);
+  const Trial original = light_copy(trial);
+  // The PCA fills every gap of a marker at once: run it once, use it per gap.
+  Trial pca = light_copy(trial);
+  std::vector<std::string> pca_reason = apply_method(Method::Pca, pca, pca, gaps, opt, stats);
+  FillReport report;
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    const Gap& gap = gaps[i];
+    std::string reason;
+    Method used = Method::Auto;
+    for (Method m : preference(scores[i], gap)) {
+      std::string why;
+      if (m == Method::Pca) {
+        why = pca_reason[i];
+        if (why.empty())
+          for (int f = gap.start; f <= gap.end; ++f)
+            for (int a = 0; a < 3; ++a) trial.at(f, gap.marker, a) = pca.at(f, gap.marker, a);
+      } else {
+        why = apply_method(m, original, trial, {gap}, opt, stats)[0];
+      }
+      if (why.empty()) {
+        used = m;
+        reason.clear();
+        break;
+      }
+      if (m == Method::Pca || m == Method::Rigid)  // the two most telling reasons
+        reason += std::string(reason.empty() ? "" : "; ") + method_name(m) + ": " + why;
+    }
+    if (used == Method::Auto && reason.empty()) reason = "no candidate method could fill it";
+    GapResult r = result_for(gap, used, reason);
+    r.expected = scores[i];
+    report.gaps.push_back(std::move(r));
+  }
+  return report;
 }
 
 }  // namespace
@@ -60,34 +185,46 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   FillReport report;
   const std::vector<Gap> gaps = find_gaps(trial);
   if (gaps.empty()) return report;
+  const std::vector<double> typical = typical_steps(trial);
+  const Method method = options.method;
+  const bool needs_stats = method == Method::Rigid || method == Method::Pattern ||
+                           method == Method::Auto;
+  std::vector<int> gapped;
+  for (const Gap& g : gaps)
+    if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
+  const DonorStats stats = needs_stats ? donor_stats(trial, gapped) : DonorStats{};
 
-  if (options.method == Method::Pca || options.method == Method::Pca2013) {
+  std::vector<std::vector<MethodScore>> scores;
+  if (options.validate && method != Method::Auto && method != Method::Pca2013 &&
+      !(method == Method::Pca && options.strategy == Strategy::R1))
+    scores = self_validate(trial, gaps, {method}, options, stats, nullptr);
+
+  if (method == Method::Auto) {
+    Result<FillReport> r = fill_auto(trial, options, gaps, stats, progress);
+    if (!r) return r;
+    report = std::move(*r);
+  } else if (method == Method::Pca || method == Method::Pca2013) {
     Result<int> r = pca_fill(trial, options, gaps, report, progress);
     if (!r) return make_error(r.error());
     std::sort(report.gaps.begin(), report.gaps.end(), [](const GapResult& a, const GapResult& b) {
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker
                                           : a.gap.start < b.gap.start;
     });
-    return report;
-  }
-  int done = 0, total = 0, last_marker = -1;
-  for (const Gap& g : gaps) total += g.marker != last_marker, last_marker = g.marker;
-  last_marker = gaps.front().marker;
-  for (const Gap& gap : gaps) {
-    if (gap.marker != last_marker) {
-      if (progress) progress(++done, total, trial.markers[last_marker]);
-      last_marker = gap.marker;
+  } else {
+    const Trial original = light_copy(trial);
+    int done = 0;
+    for (size_t i = 0; i < gaps.size(); ++i) {
+      const Gap& gap = gaps[i];
+      report.gaps.push_back(
+          result_for(gap, method, apply_method(method, original, trial, {gap}, options, stats)[0]));
+      if (progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gap.marker))
+        progress(++done, static_cast<int>(gapped.size()), trial.markers[gap.marker]);
     }
-    const std::string reason = options.method == Method::Linear ? fill_linear(trial, gap)
-                                                                : fill_spline(trial, gap);
-    GapResult r;
-    r.gap = gap;
-    r.method = options.method;
-    r.filled = reason.empty();
-    if (!r.filled) r.reason = "not filled: " + reason;
-    report.gaps.push_back(r);
   }
-  if (progress) progress(++done, total, trial.markers[last_marker]);
+  for (size_t i = 0; i < report.gaps.size(); ++i) {
+    if (!scores.empty()) report.gaps[i].expected = scores[i];
+    set_jumps(trial, typical, report.gaps[i]);
+  }
   return report;
 }
 

@@ -12,7 +12,9 @@
 
 namespace gapless {
 
-enum class Method { Pca, Pca2013, Linear, Spline };
+// Auto picks, per gap, the candidate (Pca R2, Linear, Spline, Rigid, Pattern)
+// with the lowest self-validated error on this trial (see validate.h).
+enum class Method { Pca, Pca2013, Linear, Spline, Rigid, Pattern, Auto };
 enum class Strategy { R1, R2 };
 
 // How the zeros-basis scores are carried into the no-gaps basis.
@@ -45,6 +47,21 @@ struct FillOptions {
   double near_weight = 10.0;
   double second_weight = 5.0;
   int num_pcs = 40;  // pca2013: PCs kept (capped at columns - 3)
+  // Self-validation: simulated gaps of each real gap's length, at this many
+  // seeded positions per gap where the marker was measured. Always on for
+  // Auto; for the other methods only when `validate` is set.
+  bool validate = false;
+  int validation_positions = 2;
+  unsigned seed = 1;
+};
+
+// Expected error of one method for one gap, from self-validation (file units).
+struct MethodScore {
+  Method method = Method::Pca;
+  double mean_error = 0;  // mean Euclidean error over the simulated gaps
+  double max_error = 0;   // largest Euclidean error in any simulated gap
+  int simulated = 0;      // simulated gaps this is based on (0: no estimate)
+  int length = 0;         // their length (shorter than the gap when it had to be)
 };
 
 struct GapResult {
@@ -52,6 +69,10 @@ struct GapResult {
   Method method = Method::Pca;
   bool filled = false;
   std::string reason;  // why not filled (empty when filled)
+  std::vector<MethodScore> expected;  // self-validation per candidate (may be empty)
+  // Step into / out of the filled gap relative to the marker's typical
+  // frame-to-frame motion (1 = an ordinary step); NaN at trial edges.
+  double jump_start = 0, jump_end = 0;
 };
 
 struct FillReport {

@@ -56,25 +56,25 @@ Eigen::VectorXd not_a_knot_moments(const std::vector<double>& x, const std::vect
 
 }  // namespace
 
-std::string fill_linear(Trial& t, const Gap& gap) {
+std::string fill_linear(const Trial& t, Trial& dst, const Gap& gap) {
   if (gap.at_start || gap.at_end) return kNeedsBothSides;
   const int f0 = gap.start - 1, f1 = gap.end + 1;
   for (int f = gap.start; f <= gap.end; ++f) {
     const double s = static_cast<double>(f - f0) / (f1 - f0);
     for (int a = 0; a < 3; ++a) {
       const double v0 = t.at(f0, gap.marker, a), v1 = t.at(f1, gap.marker, a);
-      t.at(f, gap.marker, a) = v0 + s * (v1 - v0);
+      dst.at(f, gap.marker, a) = v0 + s * (v1 - v0);
     }
   }
   return "";
 }
 
-std::string fill_spline(Trial& t, const Gap& gap) {
+std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap) {
   if (gap.at_start || gap.at_end) return kNeedsBothSides;
   const Knots k = collect_knots(t, gap, kSplineKnotsPerSide);
   const int n = static_cast<int>(k.x.size());
   if (n < 4) {
-    if (n == 2) return fill_linear(t, gap);
+    if (n == 2) return fill_linear(t, dst, gap);
     // Three knots: the not-a-knot spline is the parabola through them.
     for (int f = gap.start; f <= gap.end; ++f)
       for (int a = 0; a < 3; ++a) {
@@ -85,7 +85,7 @@ std::string fill_spline(Trial& t, const Gap& gap) {
             if (j != i) l *= (f - k.x[j]) / (k.x[i] - k.x[j]);
           v += l * k.y[a][i];
         }
-        t.at(f, gap.marker, a) = v;
+        dst.at(f, gap.marker, a) = v;
       }
     return "";
   }
@@ -98,15 +98,15 @@ std::string fill_spline(Trial& t, const Gap& gap) {
     const double y0 = k.y[a][i], y1 = k.y[a][i + 1];
     for (int f = gap.start; f <= gap.end; ++f) {
       const double l = x1 - f, r = f - x0;
-      t.at(f, gap.marker, a) = M[i] * l * l * l / (6 * h) + M[i + 1] * r * r * r / (6 * h) +
+      dst.at(f, gap.marker, a) = M[i] * l * l * l / (6 * h) + M[i + 1] * r * r * r / (6 * h) +
                                (y0 / h - M[i] * h / 6) * l + (y1 / h - M[i + 1] * h / 6) * r;
     }
   }
   for (int f = gap.start; f <= gap.end; ++f)
     for (int a = 0; a < 3; ++a)
-      if (!std::isfinite(t.at(f, gap.marker, a))) {
+      if (!std::isfinite(dst.at(f, gap.marker, a))) {
         for (int ff = gap.start; ff <= gap.end; ++ff)
-          for (int aa = 0; aa < 3; ++aa) t.at(ff, gap.marker, aa) = std::nan("");
+          for (int aa = 0; aa < 3; ++aa) dst.at(ff, gap.marker, aa) = std::nan("");
         return "spline is not finite (degenerate knots)";
       }
   return "";

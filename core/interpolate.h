@@ -7,14 +7,17 @@
 
 namespace gapless {
 
+// Both read measured samples from `src` and write the gap's samples into `dst`
+// (which may be `src`), so filled samples never serve as knots for other gaps.
+//
 // Fills one gap of one marker by linear interpolation between the measured
 // samples just before and just after it. Returns "" or the reason it cannot.
-std::string fill_linear(Trial& trial, const Gap& gap);
+std::string fill_linear(const Trial& src, Trial& dst, const Gap& gap);
 
 // Fills one gap with a cubic spline through up to kSplineKnotsPerSide measured
 // samples on each side (not-a-knot end conditions, as MATLAB's spline/interp1,
 // used in Federolf 2013's Figure 7; 3 knots -> parabola, 2 -> line).
-std::string fill_spline(Trial& trial, const Gap& gap);
+std::string fill_spline(const Trial& src, Trial& dst, const Gap& gap);
 
 constexpr int kSplineKnotsPerSide = 16;
 

@@ -40,11 +40,12 @@ struct Prepared {
 
 // Mean Euclidean distance from each gapped marker to every marker over the
 // frames where both are measured (NaN if never together); computed once.
-void compute_distances(const Trial& t, Prepared& p) {
+void compute_distances(const Trial& t, Prepared& p, int only_marker) {
   p.dist.assign(p.gapped.size() * p.markers, kNaN);
   const double* xyz = t.xyz.data();
   for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
     const int g = p.gapped[gi];
+    if (only_marker >= 0 && g != only_marker) continue;
     std::vector<double> sum(p.markers, 0.0), count(p.markers, 0.0);
     for (int f = 0; f < p.frames; ++f) {
       if (!p.ok(f, g)) continue;
@@ -65,7 +66,7 @@ void compute_distances(const Trial& t, Prepared& p) {
   }
 }
 
-Prepared prepare(const Trial& t, FillReport& report) {
+Prepared prepare(const Trial& t, FillReport& report, int only_marker) {
   Prepared p;
   p.frames = static_cast<int>(t.num_frames());
   p.markers = static_cast<int>(t.num_markers());
@@ -94,7 +95,7 @@ Prepared prepare(const Trial& t, FillReport& report) {
         p.centre[f * 3 + a] = s / static_cast<double>(p.complete.size());
       }
   }
-  compute_distances(t, p);
+  compute_distances(t, p, only_marker);
   return p;
 }
 
@@ -279,7 +280,7 @@ void record(FillReport& report, const std::vector<Gap>& gaps, int marker, Method
 }  // namespace
 
 Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& gaps,
-                     FillReport& report, const ProgressFn& progress) {
+                     FillReport& report, const ProgressFn& progress, int only_marker) {
   std::vector<double> named_weight(t.num_markers(), 1.0);
   if (opt.method == Method::Pca2013) {
     for (const auto* list : {&opt.second, &opt.near}) {
@@ -290,10 +291,12 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
       }
     }
   }
-  Prepared p = prepare(t, report);
+  if (only_marker >= 0 && (opt.method != Method::Pca || opt.strategy != Strategy::R2))
+    return make_error("filling a single marker is only supported for pca R2");
+  Prepared p = prepare(t, report, only_marker);
   const Method method = opt.method;
   for (const Gap& gap : gaps)
-    if (p.never[gap.marker]) record(report, {gap}, -1, method, "marker never measured in this trial");
+    if (p.never[gap.marker] && (only_marker < 0 || gap.marker == only_marker)) record(report, {gap}, -1, method, "marker never measured in this trial");
   if (p.gapped.empty()) return 0;
 
   const double mm = mm_per_unit(t.units);
@@ -354,6 +357,7 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
   int done = 0;
   for (size_t gi = 0; gi < p.gapped.size(); ++gi) {
     const int g = p.gapped[gi];
+    if (only_marker >= 0 && g != only_marker) continue;
     const double* dist = &p.dist[gi * p.markers];
     double sum = 0;
     int count = 0;

@@ -1,0 +1,31 @@
+// Fills that carry a gapped marker on other markers (internal to fill.cpp):
+//  rigid:   the three markers whose distances to it vary least over the trial
+//           carry it as a rigid body (Vicon's rigid-body fill idea);
+//  pattern: the most correlated marker's motion, offset to match the gap's ends.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gaps.h"
+#include "trial.h"
+
+namespace gapless {
+
+// Pairwise statistics of each gapped marker against every other marker,
+// computed once per fill over the frames where both are measured.
+struct DonorStats {
+  int markers = 0;
+  std::vector<int> row_of;       // marker -> row in the tables below, -1 if not gapped
+  std::vector<double> dist_sd;   // rows * markers: SD of the distance (NaN: too few frames)
+  std::vector<double> corr;      // rows * markers: mean per-axis Pearson correlation
+};
+
+DonorStats donor_stats(const Trial& trial, const std::vector<int>& gapped_markers);
+
+// Each reads measured samples from `src`, writes the gap into `dst` (which may
+// be `src`), and returns "" when the gap was filled or the reason it was not.
+std::string fill_rigid(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats);
+std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats);
+
+}  // namespace gapless
