@@ -73,6 +73,13 @@ double euclid(const Trial& a, const std::vector<double>& truth, int f, int m, si
   return std::sqrt(e2);
 }
 
+// FNV-1a: stable across platforms (std::hash is not).
+unsigned name_hash(const std::string& name) {
+  unsigned h = 2166136261u;
+  for (unsigned char c : name) h = (h ^ c) * 16777619u;
+  return h;
+}
+
 }  // namespace
 
 const std::vector<Method>& auto_candidates() {
@@ -147,7 +154,9 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
     const std::vector<Run> runs = measured_runs(trial, m);
     int longest = 0;
     for (const Run& r : runs) longest = std::max(longest, r.last - r.first + 1);
-    std::mt19937 rng(opt.seed * 7919u + static_cast<unsigned>(m));
+    // Seeded by the marker's name, not its index, so positions do not depend
+    // on the marker order in the file.
+    std::mt19937 rng(opt.seed * 7919u + name_hash(trial.markers[m]));
     std::vector<char> taken(frames, 0);
     const int per_gap = real.size() * opt.validation_positions <= kMaxSimulatedPerMarker
                             ? opt.validation_positions
