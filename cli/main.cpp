@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sys/stat.h>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -27,6 +28,7 @@ const char* kUsageText =
     "usage:\n"
     "  gapless info FILE [--json]\n"
     "  gapless fill FILE -o OUT [fill options] [--report REPORT.json]\n"
+    "  gapless fill FILE... -o OUTDIR [fill options] [--report REPORTDIR]\n"
     "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
     "fill options:\n"
     "  --method auto|pca|pca2013|linear|spline|rigid|pattern   (default auto)\n"
@@ -334,28 +336,110 @@ void print_summary(const Trial& t, const FillReport& r) {
   }
 }
 
+struct FileSummary {
+  std::string file;
+  size_t markers = 0, gaps = 0;
+  int filled = 0, unfilled = 0;
+  double expected = NAN;  // mean expected error of the chosen methods (file units)
+  std::string units, error;
+};
+
+// Reads, fills and writes one file; returns the exit code for it.
+int fill_one(const std::string& in, const std::string& out, const std::string& report_path,
+             const FillOptions& opt, bool print, FileSummary* sum) {
+  sum->file = in;
+  Trial t;
+  int code = 0;
+  if (!read_input(in, &t, &code)) {
+    sum->error = "unreadable";
+    return code;
+  }
+  sum->markers = t.num_markers();
+  sum->units = t.units;
+  Result<FillReport> r = fill(t, opt);
+  if (!r) {
+    sum->error = r.error();
+    return fail(kUsage, in + ": " + r.error());
+  }
+  for (const std::string& w : r->warnings) std::cerr << "gapless: warning: " << in << ": " << w << "\n";
+  Result<std::string> text = write_trial(t);
+  if (!text) {
+    sum->error = text.error();
+    return fail(kBadInput, in + ": " + text.error());
+  }
+  std::string error;
+  if (!write_atomically(out, *text, &error)) return fail(kBadInput, error);
+  if (!report_path.empty() && !write_atomically(report_path, report_json(t, *r, opt), &error))
+    return fail(kBadInput, error);
+  if (print) print_summary(t, *r);
+  sum->gaps = r->gaps.size();
+  sum->filled = r->filled_count();
+  sum->unfilled = r->unfilled_count();
+  double total = 0;
+  int n = 0;
+  for (const GapResult& g : r->gaps)
+    if (g.filled)
+      if (const MethodScore* s = score_of(g, g.method)) total += s->mean_error, ++n;
+  if (n) sum->expected = total / n;
+  return r->unfilled_count() > 0 ? kUnfilled : kOk;
+}
+
+std::string base_name(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
 int cmd_fill(int argc, char** argv) {
   std::vector<std::string> valued = kFillFlags;
   valued.push_back("-o");
   valued.push_back("--report");
   Args a = parse_args(argc, argv, {"--no-validate"}, valued);
-  if (a.positional.size() != 1) throw UsageError{"fill takes one FILE"};
+  if (a.positional.empty()) throw UsageError{"fill takes FILE (or several FILEs and -o DIR)"};
   if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
   const FillOptions opt = fill_options(a, Method::Auto);
-  Trial t;
-  int code = 0;
-  if (!read_input(a.positional[0], &t, &code)) return code;
-  Result<FillReport> r = fill(t, opt);
-  if (!r) return fail(kUsage, r.error());
-  for (const std::string& w : r->warnings) std::cerr << "gapless: warning: " << w << "\n";
-  Result<std::string> out = write_trial(t);
-  if (!out) return fail(kBadInput, out.error());
+  if (a.positional.size() == 1) {
+    FileSummary sum;
+    return fill_one(a.positional[0], a.get("-o"), a.get("--report"), opt, true, &sum);
+  }
+  // Batch: -o (and --report) name folders; each output keeps its input's
+  // file name; summary.csv lists every file.
+  const std::string dir = a.get("-o"), report_dir = a.get("--report");
+  for (const std::string& d : {dir, report_dir}) {
+    if (d.empty()) continue;
+    struct stat st;
+    if (stat(d.c_str(), &st) != 0 && mkdir(d.c_str(), 0755) != 0)
+      return fail(kBadInput, d + ": cannot create folder");
+    if (stat(d.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      return fail(kUsage, d + ": with several inputs, -o and --report name folders");
+  }
+  int worst = kOk;
+  std::ostringstream csv;
+  csv << "file,markers,gaps,filled,not_filled,expected_error,units,error\n";
+  for (const std::string& in : a.positional) {
+    FileSummary sum;
+    const std::string name = base_name(in);
+    for (const std::string& other : a.positional)
+      if (&other != &in && base_name(other) == name)
+        return fail(kUsage, "two inputs are named " + name + ": outputs would collide");
+    const int code = fill_one(in, dir + "/" + name,
+                              report_dir.empty() ? "" : report_dir + "/" + name + ".json", opt,
+                              false, &sum);
+    if (code == kBadInput || code == kUsage) worst = std::max(worst, code == kUsage ? 1 : code);
+    else if (code == kUnfilled && worst == kOk) worst = kUnfilled;
+    std::printf("%-40s %4zu markers %5zu gaps %5d filled %5d not filled  %s\n", name.c_str(),
+                sum.markers, sum.gaps, sum.filled, sum.unfilled,
+                sum.error.empty() ? "" : sum.error.c_str());
+    std::string error = sum.error;
+    for (char& c : error)
+      if (c == '"') c = '\'';
+    csv << json_string(name).substr(0) << "," << sum.markers << "," << sum.gaps << ","
+        << sum.filled << "," << sum.unfilled << "," << json_number(sum.expected) << ","
+        << sum.units << ",\"" << error << "\"\n";
+  }
   std::string error;
-  if (!write_atomically(a.get("-o"), *out, &error)) return fail(kBadInput, error);
-  if (a.has("--report") && !write_atomically(a.get("--report"), report_json(t, *r, opt), &error))
-    return fail(kBadInput, error);
-  print_summary(t, *r);
-  return r->unfilled_count() > 0 ? kUnfilled : kOk;
+  if (!write_atomically(dir + "/summary.csv", csv.str(), &error)) return fail(kBadInput, error);
+  std::printf("summary written to %s/summary.csv\n", dir.c_str());
+  return worst;
 }
 
 int cmd_evaluate(int argc, char** argv) {

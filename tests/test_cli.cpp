@@ -125,6 +125,25 @@ TEST_F(Cli, BadInputExitsOneNamingTheLineAndLeavesNoOutput) {
   EXPECT_EQ(run_cli("info " + tmp_ + "/does-not-exist.trc").code, 1);
 }
 
+TEST_F(Cli, SeveralFilesGoToAFolderWithASummary) {
+  const std::string a = gapped_trc();
+  std::string text = testing::read_file(a);
+  const std::string b = write("second.trc", text);
+  CliRun r = run_cli("fill " + a + " " + b + " -o " + tmp_ + "/out --report " + tmp_ + "/rep");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(read_trial(testing::read_file(tmp_ + "/out/in.trc")).ok());
+  EXPECT_TRUE(read_trial(testing::read_file(tmp_ + "/out/second.trc")).ok());
+  EXPECT_NE(testing::read_file(tmp_ + "/rep/second.trc.json").find("\"gaps\":["), std::string::npos);
+  const std::string csv = testing::read_file(tmp_ + "/out/summary.csv");
+  EXPECT_EQ(csv.rfind("file,markers,gaps,filled,not_filled,expected_error,units,error\n", 0), 0u);
+  EXPECT_NE(csv.find("\"second.trc\",8,2,2,0,"), std::string::npos) << csv;
+  // One unreadable input: the others are still written, the exit code says so.
+  const std::string bad = write("bad.trc", "PathFileType\t4\n");
+  r = run_cli("fill " + a + " " + bad + " -o " + tmp_ + "/out2");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(read_trial(testing::read_file(tmp_ + "/out2/in.trc")).ok());
+}
+
 TEST_F(Cli, EvaluateRunsThePapersProtocol) {
   GAPLESS_REQUIRE_DATA(dir);
   const std::string trial = dir + "/federolf2013/OneLegBalancing_18seconds_noGaps.trc";
