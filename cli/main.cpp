@@ -295,13 +295,16 @@ std::string fmt(double v, const char* f = "%.2f") {
 // Per gap, then the expected error against gap length per method: the paper's
 // Figure 7 for this trial, from self-validation.
 void print_summary(const Trial& t, const FillReport& r) {
+  const double mm = mm_per_unit(t.units);  // expected errors are shown in mm
   std::printf("%-20s %7s %7s %7s  %-8s %9s %9s %6s %6s  %s\n", "marker", "start", "end", "length",
               "method", "exp.mean", "exp.max", "jump<", "jump>", "status");
+  std::printf("%-20s %7s %7s %7s  %-8s %9s %9s %6s %6s\n", "", "", "", "", "", "(mm)", "(mm)",
+              "(step)", "(step)");
   for (const GapResult& g : r.gaps) {
     const MethodScore* s = score_of(g, g.method);
     std::printf("%-20s %7d %7d %7d  %-8s %9s %9s %6s %6s  %s\n", t.markers[g.gap.marker].c_str(),
                 g.gap.start, g.gap.end, g.gap.length(), method_name(g.method),
-                s ? fmt(s->mean_error).c_str() : "-", s ? fmt(s->max_error).c_str() : "-",
+                s ? fmt(s->mean_error * mm).c_str() : "-", s ? fmt(s->max_error * mm).c_str() : "-",
                 fmt(g.jump_start, "%.1f").c_str(), fmt(g.jump_end, "%.1f").c_str(),
                 g.filled ? "filled" : g.reason.c_str());
   }
@@ -312,8 +315,7 @@ void print_summary(const Trial& t, const FillReport& r) {
       if (std::find(methods.begin(), methods.end(), s.method) == methods.end())
         methods.push_back(s.method);
   if (methods.empty()) return;
-  std::printf("\nexpected mean error (%s) by gap length, from self-validation on this trial:\n",
-              t.units.c_str());
+  std::printf("\nexpected mean error (mm) by gap length, from self-validation on this trial:\n");
   const int edges[] = {0, 10, 50, 200, 1 << 30};
   const char* labels[] = {"1-10", "11-50", "51-200", ">200"};
   std::printf("%-8s", "frames");
@@ -325,7 +327,7 @@ void print_summary(const Trial& t, const FillReport& r) {
     for (const GapResult& g : r.gaps)
       if (g.gap.length() > edges[b] && g.gap.length() <= edges[b + 1])
         for (size_t k = 0; k < methods.size(); ++k)
-          if (const MethodScore* s = score_of(g, methods[k])) sum[k] += s->mean_error, ++n[k];
+          if (const MethodScore* s = score_of(g, methods[k])) sum[k] += s->mean_error * mm, ++n[k];
     bool any = false;
     for (int c : n) any |= c > 0;
     if (!any) continue;

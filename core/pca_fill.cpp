@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <string>
 
 namespace gapless {
@@ -86,7 +87,7 @@ Prepared prepare(const Trial& t, FillReport& report, int only_marker) {
   p.centre.assign(static_cast<size_t>(p.frames) * 3, 0.0);
   if (p.complete.empty()) {
     report.warnings.push_back(
-        "no marker is measured in every frame: the PCA runs without per-frame centring");
+        "no marker is measured in every frame: each PCA centres on the markers it uses");
   } else {
     for (int f = 0; f < p.frames; ++f)
       for (int a = 0; a < 3; ++a) {
@@ -164,19 +165,41 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
     return buf;
   }
   const double* xyz = t.xyz.data();
+  // Per-frame centre: the markers with no gap anywhere (the paper's rule); when
+  // there are none, the job's own non-target markers, which are measured in
+  // every frame the job uses (Gapless extension).
+  auto centres = [&](const std::vector<int>& frames) {
+    std::vector<double> c(frames.size() * 3, 0.0);
+    for (size_t r = 0; r < frames.size(); ++r) {
+      const size_t f = static_cast<size_t>(frames[r]);
+      if (!p.complete.empty()) {
+        for (int a = 0; a < 3; ++a) c[r * 3 + a] = p.centre[f * 3 + a];
+        continue;
+      }
+      int k = 0;
+      for (int j = 0; j < cm; ++j) {
+        if (job.target[j]) continue;
+        for (int a = 0; a < 3; ++a) c[r * 3 + a] += xyz[(f * p.markers + job.columns[j]) * 3 + a];
+        ++k;
+      }
+      for (int a = 0; a < 3; ++a) c[r * 3 + a] /= k;
+    }
+    return c;
+  };
   // Column c of a posture matrix over `frames`: centred coordinate c.
-  auto fill_columns = [&](MatrixXd& X, const std::vector<int>& frames) {
+  auto fill_columns = [&](MatrixXd& X, const std::vector<int>& frames,
+                          const std::vector<double>& centre) {
     for (Index c = 0; c < d; ++c) {
       const int m = job.columns[c / 3], a = static_cast<int>(c % 3);
       double* col = X.col(c).data();
       for (size_t r = 0; r < frames.size(); ++r) {
         const size_t f = static_cast<size_t>(frames[r]);
-        col[r] = xyz[(f * p.markers + m) * 3 + a] - p.centre[f * 3 + a];
+        col[r] = xyz[(f * p.markers + m) * 3 + a] - centre[r * 3 + a];
       }
     }
   };
   MatrixXd N(n, d);
-  fill_columns(N, job.train);
+  fill_columns(N, job.train, centres(job.train));
   const VectorXd mean = N.colwise().mean();
   N.rowwise() -= mean.transpose();
   VectorXd scale(d);  // weight / population SD (SD 0 -> 1)
@@ -232,7 +255,8 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
   const Eigen::RowVectorXd offset = mean.transpose() * Bs;
   const Index nf = static_cast<Index>(job.frames.size());
   MatrixXd Mz(nf, d);
-  fill_columns(Mz, job.frames);
+  const std::vector<double> frame_centre = centres(job.frames);
+  fill_columns(Mz, job.frames, frame_centre);
   for (Index c : target_cols) Mz.col(c).setZero();  // may hold NaN (the gap)
   if (!Mz.allFinite()) return "a marker used for the reconstruction is missing in a gap frame";
   const MatrixXd R = (Mz * Bs).rowwise() - offset;
@@ -245,7 +269,7 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
       const int m = job.columns[c / 3], a = static_cast<int>(c % 3);
       double& out = t.at(f, m, a);
       if (std::isnan(out) || !p.ok(f, m))
-        out = R(r, i) / scale[c] + mean[c] + p.centre[f * 3 + a];
+        out = R(r, i) / scale[c] + mean[c] + frame_centre[r * 3 + a];
     }
   }
   return "";
@@ -364,47 +388,83 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
     for (int m : usable)
       if (std::isfinite(dist[m])) sum += (m == g ? 0.0 : dist[m]), ++count;
     const double thresh = opt.distal_threshold * (count ? sum / count : 0.0);
-    std::vector<int> gap_frames = frames_where([&](int f) { return !p.ok(f, g); });
-    // Other gapped markers are dropped (zeroed) when distal or when their gaps
-    // overlap this marker's gap frames (Gløersen & Federolf 2016).
-    auto overlaps = [&](int m) {
-      for (int f : gap_frames)
-        if (!p.ok(f, m)) return true;
-      return false;
-    };
-    std::vector<char> keep(p.markers, 0);
-    std::vector<int> distal;  // non-overlapping but distal gapped markers
-    int others = 0;
-    for (int m : usable) {
-      if (m == g || is_complete[m]) {
-        keep[m] = 1;
-      } else if (!overlaps(m)) {
-        if (std::isfinite(dist[m]) && dist[m] <= thresh) keep[m] = 1;
-        else if (std::isfinite(dist[m])) distal.push_back(m);
+    // The job that reconstructs marker g in `gap_frames`. Other gapped markers
+    // are dropped (zeroed) when distal or when their gaps overlap these frames
+    // (Gløersen & Federolf 2016).
+    auto keep_set = [&](const std::vector<int>& gap_frames) {
+      auto overlaps = [&](int m) {
+        for (int f : gap_frames)
+          if (!p.ok(f, m)) return true;
+        return false;
+      };
+      std::vector<char> keep(p.markers, 0);
+      std::vector<int> distal;  // non-overlapping but distal gapped markers
+      int others = 0;
+      for (int m : usable) {
+        if (m == g || is_complete[m]) {
+          keep[m] = 1;
+        } else if (!overlaps(m)) {
+          if (std::isfinite(dist[m]) && dist[m] <= thresh) keep[m] = 1;
+          else if (std::isfinite(dist[m])) distal.push_back(m);
+        }
+        others += keep[m] && m != g;
       }
-      others += keep[m] && m != g;
+      // Gapless extension: with fewer than kMinOtherMarkers others left (e.g.
+      // no marker is complete), the nearest distal ones are kept, since a PCA
+      // of the gapped marker alone would only return its mean.
+      std::sort(distal.begin(), distal.end(), [&](int a, int b) { return dist[a] < dist[b]; });
+      for (size_t i = 0; others < kMinOtherMarkers && i < distal.size(); ++i, ++others)
+        keep[distal[i]] = 1;
+      return keep;
+    };
+    auto make_job = [&](const std::vector<char>& keep, std::vector<int> gap_frames) {
+      Job job;
+      for (int m : usable) {
+        if (!keep[m]) continue;
+        job.columns.push_back(m);
+        job.target.push_back(m == g);
+        job.weight.push_back(m == g ? opt.gapped_weight : gauss(dist[m]));
+      }
+      job.train = frames_where([&](int f) {
+        for (int m : job.columns)
+          if (!p.ok(f, m)) return false;
+        return true;
+      });
+      job.frames = std::move(gap_frames);
+      return job;
+    };
+    std::vector<int> all_frames = frames_where([&](int f) { return !p.ok(f, g); });
+    const std::string reason =
+        run_job(t, p, make_job(keep_set(all_frames), all_frames), opt, &report.pcs_used);
+    if (reason.empty()) {
+      record(report, gaps, g, method, reason);
+    } else {
+      // Gapless extension: when the marker's gaps together overlap too many
+      // others (typical when every marker has scattered gaps), each gap drops
+      // only the markers missing during it. Gaps that keep the same markers
+      // share one PCA (same columns, same training frames: the same model).
+      std::map<std::vector<char>, std::vector<const Gap*>> groups;
+      for (const Gap& gap : gaps) {
+        if (gap.marker != g) continue;
+        std::vector<int> frames;
+        for (int f = gap.start; f <= gap.end; ++f) frames.push_back(f);
+        groups[keep_set(frames)].push_back(&gap);
+      }
+      int filled = 0, total = 0;
+      for (const auto& [keep, members] : groups) {
+        std::vector<int> frames;
+        for (const Gap* gap : members)
+          for (int f = gap->start; f <= gap->end; ++f) frames.push_back(f);
+        const std::string why = run_job(t, p, make_job(keep, std::move(frames)), opt, &report.pcs_used);
+        for (const Gap* gap : members) record(report, {*gap}, -1, method, why);
+        filled += why.empty() ? static_cast<int>(members.size()) : 0;
+        total += static_cast<int>(members.size());
+      }
+      if (filled > 0)
+        report.warnings.push_back(t.markers[g] + ": one PCA over all its gaps was impossible (" +
+                                  reason + "); " + std::to_string(filled) + " of " +
+                                  std::to_string(total) + " gaps were filled gap by gap");
     }
-    // Gapless extension: with fewer than kMinOtherMarkers others left (e.g. no
-    // marker is complete), the nearest distal ones are kept, since a PCA of the
-    // gapped marker alone would only return its mean.
-    std::sort(distal.begin(), distal.end(), [&](int a, int b) { return dist[a] < dist[b]; });
-    for (size_t i = 0; others < kMinOtherMarkers && i < distal.size(); ++i, ++others)
-      keep[distal[i]] = 1;
-    Job job;
-    for (int m : usable) {
-      if (!keep[m]) continue;
-      job.columns.push_back(m);
-      job.target.push_back(m == g);
-      job.weight.push_back(m == g ? opt.gapped_weight : gauss(dist[m]));
-    }
-    job.train = frames_where([&](int f) {
-      for (int m : job.columns)
-        if (!p.ok(f, m)) return false;
-      return true;
-    });
-    job.frames = std::move(gap_frames);
-    const std::string reason = run_job(t, p, job, opt, &report.pcs_used);
-    record(report, gaps, g, method, reason);
     if (progress) progress(++done, static_cast<int>(p.gapped.size()), t.markers[g]);
   }
   return 0;

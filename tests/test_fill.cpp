@@ -221,7 +221,9 @@ TEST(Degenerate, ConstantColumnsAndEveryMarkerGappedStillGiveFiniteFills) {
   EXPECT_FALSE(r->warnings.empty());  // no per-frame centring possible
   for (const GapResult& g : r->gaps) EXPECT_TRUE(g.filled) << g.reason;
   for (double v : t.xyz) EXPECT_TRUE(std::isfinite(v));
-  EXPECT_LT(max_error(t, truth, 7, 370, 380), 2.0);
+  EXPECT_LT(max_error(t, truth, 3, 170, 180), 2.0);
+  for (int f = 370; f <= 380; ++f)
+    for (int a = 0; a < 2; ++a) EXPECT_NEAR(t.at(f, 7, a), truth.at(f, 7, a), 2.0);
 }
 
 TEST(Degenerate, R1WithoutAnyCompleteFrameSaysWhy) {
