@@ -8,12 +8,15 @@
 // serves both PCAs and nothing n x n is ever formed.
 #include "pca_fill.h"
 
+#include "gram_cache.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 
 namespace gapless {
@@ -27,6 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A marker is reconstructed from at least this many other markers (three
 // markers fix a rigid segment).
 constexpr int kMinOtherMarkers = 3;
+// Memory for the shared per-pattern sums of R2 (beyond it: direct passes).
+constexpr size_t kGramCacheBytes = size_t{256} << 20;
 
 struct Prepared {
   int frames = 0, markers = 0;
@@ -149,7 +154,7 @@ void fix_signs(MatrixXd& png, MatrixXd& pz, Signs signs) {
 // Runs one reconstruction and writes the missing samples of the target
 // markers in job.frames. Returns "" on success or the reason it could not.
 std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptions& opt,
-                    int* pcs_used) {
+                    int* pcs_used, GramCache* cache) {
   const int cm = static_cast<int>(job.columns.size());
   const Index d = 3 * cm;
   const Index n = static_cast<Index>(job.train.size());
@@ -198,20 +203,31 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
       }
     }
   };
-  MatrixXd N(n, d);
-  fill_columns(N, job.train, centres(job.train));
-  const VectorXd mean = N.colwise().mean();
-  N.rowwise() -= mean.transpose();
-  VectorXd scale(d);  // weight / population SD (SD 0 -> 1)
-  for (Index c = 0; c < d; ++c) {
-    const double sd = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
-    scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
+  VectorXd mean(d), scale(d);  // scale: weight / population SD (SD 0 -> 1)
+  MatrixXd cov;
+  GramCache::Moments mo;
+  if (cache && cache->moments(job.columns, &mo)) {
+    // Shared per-pattern sums: the same covariance without a pass over frames.
+    mean = mo.mean;
+    for (Index c = 0; c < d; ++c) {
+      const double sd = std::sqrt(std::max(0.0, mo.gram(c, c)) / static_cast<double>(n));
+      scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
+    }
+    cov = scale.asDiagonal() * mo.gram * scale.asDiagonal();
+  } else {
+    MatrixXd N(n, d);
+    fill_columns(N, job.train, centres(job.train));
+    mean = N.colwise().mean();
+    N.rowwise() -= mean.transpose();
+    for (Index c = 0; c < d; ++c) {
+      const double sd = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
+      scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
+    }
+    N = N * scale.asDiagonal();
+    cov = MatrixXd::Zero(d, d);
+    cov.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
+    cov = cov.selfadjointView<Eigen::Lower>();
   }
-  N = N * scale.asDiagonal();
-
-  MatrixXd cov = MatrixXd::Zero(d, d);
-  cov.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
-  cov = cov.selfadjointView<Eigen::Lower>();
   MatrixXd cov_z = cov;
   std::vector<Index> target_cols;
   for (int c = 0; c < cm; ++c)
@@ -369,13 +385,18 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
       return false;
     });
     if (method == Method::Pca2013) job.fixed_pcs = opt.num_pcs;
-    const std::string reason = run_job(t, p, job, opt, &report.pcs_used);
+    const std::string reason = run_job(t, p, job, opt, &report.pcs_used, nullptr);
     for (int g : p.gapped) record(report, gaps, g, method, reason);
     if (progress) progress(1, 1, "all gapped markers");
     return 0;
   }
 
-  // R2: one gapped marker at a time.
+  // R2: one gapped marker at a time. With global centring every job sees the
+  // same centred coordinates, so their per-pattern sums can be shared.
+  std::unique_ptr<GramCache> cache;
+  if (!p.complete.empty() && (only_marker < 0 ? p.gapped.size() > 1 : false))
+    cache = std::make_unique<GramCache>(t.xyz, p.centre, p.present, p.frames, p.markers,
+                                        kGramCacheBytes);
   std::vector<char> is_complete(p.markers, 0);
   for (int m : p.complete) is_complete[m] = 1;
   int done = 0;
@@ -435,7 +456,8 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
     };
     std::vector<int> all_frames = frames_where([&](int f) { return !p.ok(f, g); });
     const std::string reason =
-        run_job(t, p, make_job(keep_set(all_frames), all_frames), opt, &report.pcs_used);
+        run_job(t, p, make_job(keep_set(all_frames), all_frames), opt, &report.pcs_used,
+                cache.get());
     if (reason.empty()) {
       record(report, gaps, g, method, reason);
     } else {
@@ -455,7 +477,8 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
         std::vector<int> frames;
         for (const Gap* gap : members)
           for (int f = gap->start; f <= gap->end; ++f) frames.push_back(f);
-        const std::string why = run_job(t, p, make_job(keep, std::move(frames)), opt, &report.pcs_used);
+        const std::string why =
+            run_job(t, p, make_job(keep, std::move(frames)), opt, &report.pcs_used, cache.get());
         for (const Gap* gap : members) record(report, {*gap}, -1, method, why);
         filled += why.empty() ? static_cast<int>(members.size()) : 0;
         total += static_cast<int>(members.size());
