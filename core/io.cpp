@@ -32,7 +32,7 @@ Result<Trial> read_trial(std::string_view bytes) {
   const unsigned char b0 = static_cast<unsigned char>(bytes[0]);
   if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[1]) == 0x50 &&
       (b0 < 0x20 || b0 > 0x7E) && b0 != '\t' && b0 != '\n' && b0 != '\r' && b0 != 0xEF)
-    return make_error("C3D is not supported yet (byte 2 is 0x50, the C3D header key)");
+    return read_c3d(bytes);
   std::string_view text = bytes;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::size_t offset = 0;
@@ -43,6 +43,10 @@ Result<Trial> read_trial(std::string_view bytes) {
                       " (expected a TRC or CSV file)");
   }
   if (text.substr(0, 12) == "PathFileType") return read_trc(bytes);
+  // QTM 2.0.0+ puts FILE_VERSION before NO_OF_FRAMES.
+  if (text.substr(0, 13) == "NO_OF_FRAMES\t" || text.substr(0, 13) == "FILE_VERSION\t")
+    return read_qualisys(bytes);
+  if (text.substr(0, 15) == "Format Version,") return read_motive(bytes);
   return read_csv(bytes);
 }
 
@@ -52,6 +56,12 @@ Result<std::string> write_trial(const Trial& trial) {
       return write_trc(trial);
     case Format::Csv:
       return write_csv(trial);
+    case Format::C3d:
+      return write_c3d(trial);
+    case Format::Qualisys:
+      return write_qualisys(trial);
+    case Format::Motive:
+      return write_motive(trial);
   }
   return make_error("unknown format");
 }
@@ -61,6 +71,12 @@ const char* format_extension(Format format) {
     case Format::Trc:
       return "trc";
     case Format::Csv:
+      return "csv";
+    case Format::C3d:
+      return "c3d";
+    case Format::Qualisys:
+      return "tsv";
+    case Format::Motive:
       return "csv";
   }
   return "txt";

@@ -24,8 +24,21 @@ Result<Trial> read_trc(std::string_view text);
 Result<std::string> write_trc(const Trial& trial);
 Result<Trial> read_csv(std::string_view text);
 Result<std::string> write_csv(const Trial& trial);
+// Qualisys QTM TSV export (header keys, optional Frame/Time columns and
+// column header row; a zero triplet or empty cells = missing; mm).
+Result<Trial> read_qualisys(std::string_view bytes);
+Result<std::string> write_qualisys(const Trial& trial);
+// OptiTrack Motive CSV export: Marker position columns become the trial;
+// rigid-body and bone columns are kept verbatim, not filled.
+Result<Trial> read_motive(std::string_view bytes);
+Result<std::string> write_motive(const Trial& trial);
+// C3D from its bytes: markers only (computed model outputs stay in the file
+// untouched); write_c3d of a C3D trial rewrites only changed point samples
+// of the original bytes, of any other trial a new Intel float C3D.
+Result<Trial> read_c3d(std::string_view bytes);
+Result<std::string> write_c3d(const Trial& trial);
 
-// File extension for the trial's source format ("trc", "csv").
+// File extension for the trial's source format ("trc", "csv", "c3d").
 const char* format_extension(Format format);
 
 }  // namespace gapless

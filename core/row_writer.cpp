@@ -10,7 +10,8 @@ namespace gapless::rows {
 bool source_texts_usable(const Trial& trial) {
   const SourceInfo& s = trial.source;
   return !s.rows.empty() && s.rows.size() == trial.num_frames() &&
-         s.num_markers == trial.num_markers();
+         s.num_markers == trial.num_markers() &&
+         (s.coord_columns.empty() || s.coord_columns.size() == 3 * s.num_markers);
 }
 
 NumberFormat::NumberFormat(const Trial& trial)
@@ -44,6 +45,12 @@ void append_lines(std::string& out, const std::vector<std::string>& lines, std::
 }
 
 namespace {
+
+// Cell of coordinate k (marker k / 3, axis k % 3) in the source rows.
+std::size_t coord_column(const SourceInfo& s, std::size_t k) {
+  if (!s.coord_columns.empty()) return static_cast<std::size_t>(s.coord_columns[k]);
+  return static_cast<std::size_t>(std::max(s.first_coord_column, 0)) + k;
+}
 
 // Frame numbers and times: original text if it still parses to the value.
 void append_label(std::string& out, double value, std::string_view original, bool have_original,
@@ -89,19 +96,20 @@ void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
                        std::vector<std::string_view>& cells) {
   const SourceInfo& s = trial.source;
   text::split_cells(s.rows[frame], s.delimiter, cells);
-  const std::size_t markers = trial.num_markers();
-  const std::size_t first = static_cast<std::size_t>(std::max(s.first_coord_column, 0));
-  const double* xyz = trial.xyz.data() + frame * markers * 3;
+  const std::size_t coords = trial.num_markers() * 3;
+  const double* xyz = trial.xyz.data() + frame * coords;
   // A short (ragged) row stays short unless a value was filled past its end.
   std::size_t width = cells.size();
-  for (std::size_t k = markers * 3; k-- > 0;) {
-    if (first + k < width) break;
+  for (std::size_t k = coords; k-- > 0;) {
+    if (coord_column(s, k) < width) break;
     if (!std::isnan(xyz[k])) {
-      width = first + k + 1;
+      width = coord_column(s, k) + 1;
       break;
     }
   }
+  std::size_t k = 0;  // next coordinate; their columns ascend
   for (std::size_t c = 0; c < width; ++c) {
+    while (k < coords && coord_column(s, k) < c) ++k;
     if (c > 0) out += s.delimiter;
     const bool have = c < cells.size();
     const std::string_view original = have ? cells[c] : std::string_view();
@@ -109,9 +117,8 @@ void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
       append_label(out, trial.frame_numbers[frame], original, have, false);
     } else if (static_cast<int>(c) == s.time_column && !trial.times.empty()) {
       append_label(out, trial.times[frame], original, have, false);
-    } else if (c >= first && c < first + markers * 3) {
-      append_coordinate(out, xyz[c - first], original, have, false, format, missing,
-                        keep_missing_text);
+    } else if (k < coords && coord_column(s, k) == c) {
+      append_coordinate(out, xyz[k], original, have, false, format, missing, keep_missing_text);
     } else {
       out += original;
     }
@@ -128,7 +135,7 @@ void append_fresh_row(std::string& out, const Trial& trial, std::size_t frame, c
   } else {
     cells.clear();
   }
-  auto original = [&](int column, std::string_view* text) {
+  auto original = [&](std::ptrdiff_t column, std::string_view* text) {
     if (!originals || column < 0 || static_cast<std::size_t>(column) >= cells.size()) return false;
     *text = cells[static_cast<std::size_t>(column)];
     return true;
@@ -155,7 +162,7 @@ void append_fresh_row(std::string& out, const Trial& trial, std::size_t frame, c
   for (std::size_t k = 0; k < markers * 3; ++k) {
     if (need_delimiter) out += delimiter;
     need_delimiter = true;
-    const bool have = original(s.first_coord_column + static_cast<int>(k), &t);
+    const bool have = original(static_cast<std::ptrdiff_t>(coord_column(s, k)), &t);
     append_coordinate(out, xyz[k], t, have, true, format, missing, false);
   }
 }

@@ -38,12 +38,14 @@ double read_rate(const HeaderValues& header, std::vector<std::string>& warnings)
   if (text::parse_number(data_rate, &rate) && rate > 0) return rate;
   const std::string_view camera_rate = header.get("CameraRate");
   if (text::parse_number(camera_rate, &rate) && rate > 0) {
-    warnings.push_back("DataRate '" + std::string(data_rate) + "' is not a valid rate; using " +
-                       "CameraRate " + std::string(camera_rate) + " Hz");
+    warnings.push_back("line 3: DataRate '" + std::string(data_rate) +
+                       "' is not a valid rate; using " + "CameraRate " + std::string(camera_rate) +
+                       " Hz");
     return rate;
   }
-  warnings.push_back("no valid DataRate or CameraRate (DataRate '" + std::string(data_rate) +
-                     "', CameraRate '" + std::string(camera_rate) + "'); rate unknown (0)");
+  warnings.push_back("line 3: no valid DataRate or CameraRate (DataRate '" +
+                     std::string(data_rate) + "', CameraRate '" + std::string(camera_rate) +
+                     "'); rate unknown (0)");
   return 0;
 }
 
@@ -222,11 +224,12 @@ Result<Trial> read_trc(std::string_view bytes) {
   double claimed = 0;
   const std::string_view num_frames = header.get("NumFrames");
   if (!text::parse_number(num_frames, &claimed) || claimed != static_cast<double>(frames))
-    trial.warnings.push_back("NumFrames says '" + std::string(num_frames) + "' but the file has " +
-                             std::to_string(frames) + " data rows; using the rows");
+    trial.warnings.push_back("line 3: NumFrames says '" + std::string(num_frames) +
+                             "' but the file has " + std::to_string(frames) +
+                             " data rows; using the rows");
   const std::string_view num_markers = header.get("NumMarkers");
   if (!text::parse_number(num_markers, &claimed) || claimed != static_cast<double>(markers))
-    trial.warnings.push_back("NumMarkers says '" + std::string(num_markers) +
+    trial.warnings.push_back("line 3: NumMarkers says '" + std::string(num_markers) +
                              "' but the file has " + std::to_string(markers) + " markers");
   for (std::size_t i = 0; i < data_begin; ++i) source.header_lines.emplace_back(lines[i]);
   for (std::size_t i = data_end; i < lines.size(); ++i) source.trailer_lines.emplace_back(lines[i]);

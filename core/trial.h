@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace gapless {
 
-enum class Format { Trc, Csv };
+enum class Format { Trc, Csv, C3d, Qualisys, Motive };
 
 // Everything a writer needs to reproduce the source file byte-for-byte apart
 // from the filled samples. Filled by the reader of `format`; opaque to the
@@ -35,6 +36,10 @@ struct SourceInfo {
   int frame_column = 0;
   int time_column = 1;
   int first_coord_column = 2;
+  // When not empty, coordinate k (marker k / 3, axis k % 3) sits in cell
+  // coord_columns[k] instead, ascending: Motive puts rigid-body and bone
+  // columns between its markers.
+  std::vector<int> coord_columns;
   // Markers the rows were read as; a writer uses `rows` only when the trial
   // still has this many markers and rows.size() frames.
   std::size_t num_markers = 0;
@@ -47,6 +52,17 @@ struct SourceInfo {
   // empty field, which OpenSim reads as NaN); CSV keeps the file's spelling
   // ("NaN" in MATLAB exports, "" in Vicon's).
   std::string missing_text;
+  // C3D (see c3d_reader.cpp): the whole file, shared by copies of the trial
+  // and written back with only changed point samples re-encoded.
+  std::shared_ptr<const std::string> c3d_bytes;
+  std::vector<std::size_t> c3d_points;  // per marker: its index among the file's points
+  int c3d_processor = 84;               // 84 Intel, 85 DEC (VAX floats), 86 SGI/MIPS
+  bool c3d_float = true;                // POINT:SCALE < 0: samples are 32-bit floats
+  double c3d_scale = 1.0;               // |POINT:SCALE|: file units per int16 step
+  std::size_t c3d_data_offset = 0;      // byte of frame 0, point 0
+  std::size_t c3d_frame_bytes = 0;      // one frame's points and analog samples
+  std::size_t c3d_num_points = 0;       // POINT:USED (markers plus excluded outputs)
+  std::size_t c3d_frames = 0;
 };
 
 struct Trial {

@@ -237,7 +237,9 @@ TEST(TrcErrors, BinaryAndC3d) {
   std::string c3d(512, '\0');
   c3d[0] = 2;
   c3d[1] = 0x50;
-  EXPECT_EQ(error_of(c3d), "C3D is not supported yet (byte 2 is 0x50, the C3D header key)");
+  EXPECT_EQ(error_of(c3d),
+            "header, byte 1: the parameter section (block 2, byte 513) starts past the end of "
+            "the file (512 bytes)");
   EXPECT_EQ(error_of(std::string("PathFileType\0\x01", 14)),
             "not a text file: byte 13 is 0x00 (expected a TRC or CSV file)");
 }
