@@ -6,6 +6,7 @@
 // Prints markdown to stdout, writes SVGs into argv[1] (default docs/figures).
 // Every method runs with its default options: nothing is tuned to the data.
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -573,11 +574,24 @@ void multigap() {
   std::vector<std::vector<double>> err(ns * nm);
   std::vector<double> seconds(ns * nm, 0);
   std::vector<FillReport> auto_report(ns);
+  // Per [scenario][method]: unfilled gaps per reason (numbers replaced by N).
+  std::vector<std::map<std::string, int>> why(ns * nm);
   parallel_for(ns * nm, [&](int i) {
     const int s = i / nm, m = i % nm;
     const auto t0 = std::chrono::steady_clock::now();
+    FillReport report;
     err[i] = errors_after_fill(targets[scenarios[s].target], gapped[s], removed[s], methods[m].o,
-                               methods[m].o.method == Method::Auto ? &auto_report[s] : nullptr);
+                               &report);
+    for (const GapResult& g : report.gaps) {
+      if (g.filled) continue;
+      std::string r;
+      const std::string prefix = "not filled: ";
+      for (char c : g.reason.substr(g.reason.rfind(prefix, 0) == 0 ? prefix.size() : 0))
+        if (!std::isdigit(static_cast<unsigned char>(c))) r += c;
+        else if (r.empty() || r.back() != 'N') r += 'N';
+      ++why[i][r];
+    }
+    if (methods[m].o.method == Method::Auto) auto_report[s] = std::move(report);
     seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
 
@@ -655,6 +669,21 @@ void multigap() {
     }
     std::printf("\n");
   }
+  std::printf("Why gaps stayed unfilled (all scenarios; gaps, not samples):\n\n"
+              "| method | unfilled gaps | reasons |\n|---|---|---|\n");
+  for (int m = 0; m < nm; ++m) {
+    std::map<std::string, int> total;
+    for (int s = 0; s < ns; ++s)
+      for (const auto& [r, n] : why[s * nm + m]) total[r] += n;
+    int sum = 0;
+    std::vector<std::pair<int, std::string>> order;
+    for (const auto& [r, n] : total) sum += n, order.push_back({-n, r});
+    std::sort(order.begin(), order.end());
+    std::string line;
+    for (const auto& [n, r] : order) line += (line.empty() ? "" : "; ") + r + " (" + std::to_string(-n) + ")";
+    std::printf("| %s | %d | %s |\n", methods[m].name.c_str(), sum, line.c_str());
+  }
+  std::printf("\n");
   // What auto picked, per gap-length bin (gaps, not samples).
   std::vector<std::map<std::string, int>> picks(4);
   for (int s = 0; s < ns; ++s)

@@ -100,6 +100,48 @@ std::vector<double> typical_steps(const Trial& t) {
   return out;
 }
 
+// Measured range per marker and axis: min and max (NaN when never measured).
+struct Range {
+  double lo[3], hi[3];
+};
+
+std::vector<Range> measured_ranges(const Trial& t) {
+  const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
+  std::vector<Range> out(markers);
+  for (int m = 0; m < markers; ++m) {
+    Range& r = out[m];
+    for (int a = 0; a < 3; ++a) r.lo[a] = kNaN, r.hi[a] = kNaN;
+    for (int f = 0; f < frames; ++f) {
+      if (t.missing(f, m)) continue;
+      for (int a = 0; a < 3; ++a) {
+        const double v = t.at(f, m, a);
+        if (!(v >= r.lo[a])) r.lo[a] = v;
+        if (!(v <= r.hi[a])) r.hi[a] = v;
+      }
+    }
+  }
+  return out;
+}
+
+void flag_range(const Trial& t, const std::vector<Range>& ranges, GapResult& r,
+                std::vector<std::string>& warnings) {
+  if (!r.filled) return;
+  const Range& range = ranges[r.gap.marker];
+  for (int f = r.gap.start; f <= r.gap.end && !r.out_of_range; ++f)
+    for (int a = 0; a < 3; ++a) {
+      const double rom = range.hi[a] - range.lo[a], v = t.at(f, r.gap.marker, a);
+      if (std::isfinite(rom) && (v < range.lo[a] - rom || v > range.hi[a] + rom)) {
+        r.out_of_range = true;
+        break;
+      }
+    }
+  if (r.out_of_range)
+    warnings.push_back(t.markers[r.gap.marker] + " frames " + std::to_string(r.gap.start) + "-" +
+                       std::to_string(r.gap.end) +
+                       ": filled samples lie more than one range of motion outside the "
+                       "measured range; check this gap");
+}
+
 void set_jumps(const Trial& t, const std::vector<double>& typical, GapResult& r) {
   r.jump_start = r.jump_end = kNaN;
   if (!r.filled) return;
@@ -186,6 +228,7 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   const std::vector<Gap> gaps = find_gaps(trial);
   if (gaps.empty()) return report;
   const std::vector<double> typical = typical_steps(trial);
+  const std::vector<Range> ranges = measured_ranges(trial);
   const Method method = options.method;
   const bool needs_stats = method == Method::Rigid || method == Method::Pattern ||
                            method == Method::Auto;
@@ -224,6 +267,7 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   for (size_t i = 0; i < report.gaps.size(); ++i) {
     if (!scores.empty()) report.gaps[i].expected = scores[i];
     set_jumps(trial, typical, report.gaps[i]);
+    flag_range(trial, ranges, report.gaps[i], report.warnings);
   }
   return report;
 }

@@ -73,6 +73,9 @@ struct GapResult {
   // Step into / out of the filled gap relative to the marker's typical
   // frame-to-frame motion (1 = an ordinary step); NaN at trial edges.
   double jump_start = 0, jump_end = 0;
+  // A filled sample lies farther than one range of motion outside the range
+  // the marker was measured in (on some axis). Flagged, never clipped.
+  bool out_of_range = false;
 };
 
 struct FillReport {
