@@ -54,6 +54,7 @@ DonorStats donor_stats(const Trial& t, const std::vector<int>& gapped) {
   DonorStats s;
   const int frames = static_cast<int>(t.num_frames());
   s.markers = static_cast<int>(t.num_markers());
+  s.max_rigid_sd = kRigidMaxDistanceSdMm / mm_per_unit(t.units);
   s.row_of.assign(s.markers, -1);
   for (size_t i = 0; i < gapped.size(); ++i) s.row_of[gapped[i]] = static_cast<int>(i);
   s.dist_sd.assign(gapped.size() * s.markers, kNaN);
@@ -92,13 +93,17 @@ DonorStats donor_stats(const Trial& t, const std::vector<int>& gapped) {
   return s;
 }
 
-std::string fill_rigid(const Trial& t, Trial& dst, const Gap& gap, const DonorStats& s) {
+std::string fill_rigid(const Trial& t, Trial& dst, const Gap& gap, const DonorStats& s,
+                       const std::vector<char>* allowed) {
   if (gap.at_start && gap.at_end) return "marker never measured in this trial";
   const int g = gap.marker;
   const int before = gap.at_start ? -1 : gap.start - 1, after = gap.at_end ? -1 : gap.end + 1;
   const int first = before >= 0 ? before : gap.start, last = after >= 0 ? after : gap.end;
   std::vector<int> donors;
+  const double* sd = s.dist_sd.data() + static_cast<size_t>(s.row_of[g]) * s.markers;
   for (int m : ranked(s, g, /*ascending=*/true)) {
+    if (sd[m] > s.max_rigid_sd) break;  // ranked: the rest vary even more
+    if (allowed && !(*allowed)[m]) continue;
     if (!present_over(t, m, first, last)) continue;
     donors.push_back(m);
     if (donors.size() < 3) continue;
@@ -107,7 +112,9 @@ std::string fill_rigid(const Trial& t, Trial& dst, const Gap& gap, const DonorSt
       break;
     donors.pop_back();  // collinear with the first two: try the next one
   }
-  if (donors.size() < 3) return "fewer than 3 markers measured throughout the gap for a rigid body";
+  if (donors.size() < 3)
+    return "fewer than 3 markers rigid with it (distance SD <= 10 mm) are measured throughout "
+           "the gap";
   // The marker's coordinates in the donors' frame at each measured end.
   auto local_at = [&](int f, Vec3* out) {
     Eigen::Matrix3d r;
@@ -136,18 +143,23 @@ std::string fill_rigid(const Trial& t, Trial& dst, const Gap& gap, const DonorSt
   return "";
 }
 
-std::string fill_pattern(const Trial& t, Trial& dst, const Gap& gap, const DonorStats& s) {
+std::string fill_pattern(const Trial& t, Trial& dst, const Gap& gap, const DonorStats& s,
+                         const std::vector<char>* allowed) {
   if (gap.at_start && gap.at_end) return "marker never measured in this trial";
   const int g = gap.marker;
   const int before = gap.at_start ? -1 : gap.start - 1, after = gap.at_end ? -1 : gap.end + 1;
   const int first = before >= 0 ? before : gap.start, last = after >= 0 ? after : gap.end;
   int donor = -1;
-  for (int m : ranked(s, g, /*ascending=*/false))
+  const double* corr = s.corr.data() + static_cast<size_t>(s.row_of[g]) * s.markers;
+  for (int m : ranked(s, g, /*ascending=*/false)) {
+    if (corr[m] < kPatternMinCorrelation) break;  // ranked: the rest correlate even less
+    if (allowed && !(*allowed)[m]) continue;
     if (present_over(t, m, first, last)) {
       donor = m;
       break;
     }
-  if (donor < 0) return "no correlated marker is measured throughout the gap";
+  }
+  if (donor < 0) return "no marker correlated with it (r >= 0.5) is measured throughout the gap";
   const Vec3 o0 = before >= 0 ? Vec3(pos(t, before, g) - pos(t, before, donor)) : Vec3::Zero();
   const Vec3 o1 = after >= 0 ? Vec3(pos(t, after, g) - pos(t, after, donor)) : o0;
   const Vec3 start_offset = before >= 0 ? o0 : o1;

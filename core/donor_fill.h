@@ -19,13 +19,23 @@ struct DonorStats {
   std::vector<int> row_of;       // marker -> row in the tables below, -1 if not gapped
   std::vector<double> dist_sd;   // rows * markers: SD of the distance (NaN: too few frames)
   std::vector<double> corr;      // rows * markers: mean per-axis Pearson correlation
+  double max_rigid_sd = 10;      // file units: donors varying more are not "rigid"
 };
+
+// A donor for rigid must keep its distance within this SD (mm) over the trial;
+// a pattern donor must correlate at least this well.
+constexpr double kRigidMaxDistanceSdMm = 10.0;
+constexpr double kPatternMinCorrelation = 0.5;
 
 DonorStats donor_stats(const Trial& trial, const std::vector<int>& gapped_markers);
 
 // Each reads measured samples from `src`, writes the gap into `dst` (which may
 // be `src`), and returns "" when the gap was filled or the reason it was not.
-std::string fill_rigid(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats);
-std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats);
+// `allowed` (optional, per marker) restricts the donors: self-validation uses
+// it to give a simulated gap only the donors its real gap has.
+std::string fill_rigid(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats,
+                       const std::vector<char>* allowed = nullptr);
+std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats,
+                         const std::vector<char>* allowed = nullptr);
 
 }  // namespace gapless

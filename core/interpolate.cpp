@@ -1,6 +1,7 @@
 #include "interpolate.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 namespace gapless {
@@ -14,14 +15,28 @@ struct Knots {
   std::vector<std::vector<double>> y{3};
 };
 
-Knots collect_knots(const Trial& t, const Gap& gap, int per_side) {
+// Knots on each side of the gap: its measured neighbour, then further
+// measured samples about `spacing` frames apart (skipping other gaps).
+Knots collect_knots(const Trial& t, const Gap& gap, int per_side, int spacing) {
   Knots k;
   std::vector<int> before, after;
-  for (int f = gap.start - 1; f >= 0 && static_cast<int>(before.size()) < per_side; --f)
-    if (!t.missing(f, gap.marker)) before.push_back(f);
   const int frames = static_cast<int>(t.num_frames());
-  for (int f = gap.end + 1; f < frames && static_cast<int>(after.size()) < per_side; ++f)
-    if (!t.missing(f, gap.marker)) after.push_back(f);
+  for (int f = gap.start - 1; f >= 0 && static_cast<int>(before.size()) < per_side;) {
+    if (t.missing(f, gap.marker)) {
+      --f;
+      continue;
+    }
+    before.push_back(f);
+    f -= spacing;
+  }
+  for (int f = gap.end + 1; f < frames && static_cast<int>(after.size()) < per_side;) {
+    if (t.missing(f, gap.marker)) {
+      ++f;
+      continue;
+    }
+    after.push_back(f);
+    f += spacing;
+  }
   std::vector<int> all(before.rbegin(), before.rend());
   all.insert(all.end(), after.begin(), after.end());
   for (int f : all) {
@@ -71,7 +86,7 @@ std::string fill_linear(const Trial& t, Trial& dst, const Gap& gap) {
 
 std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap) {
   if (gap.at_start || gap.at_end) return kNeedsBothSides;
-  const Knots k = collect_knots(t, gap, kSplineKnotsPerSide);
+  const Knots k = collect_knots(t, gap, kSplineKnotsPerSide, std::max(1, gap.length() / 3));
   const int n = static_cast<int>(k.x.size());
   if (n < 4) {
     if (n == 2) return fill_linear(t, dst, gap);

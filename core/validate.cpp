@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "interpolate.h"
@@ -90,7 +91,8 @@ const std::vector<Method>& auto_candidates() {
 
 std::vector<std::string> apply_method(Method method, const Trial& src, Trial& dst,
                                       const std::vector<Gap>& gaps, const FillOptions& opt,
-                                      const DonorStats& stats) {
+                                      const DonorStats& stats,
+                                      const std::vector<char>* allowed) {
   std::vector<std::string> out(gaps.size());
   if (gaps.empty()) return out;
   if (method == Method::Pca) {
@@ -120,8 +122,8 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
     switch (method) {
       case Method::Linear: out[i] = fill_linear(src, dst, gaps[i]); break;
       case Method::Spline: out[i] = fill_spline(src, dst, gaps[i]); break;
-      case Method::Rigid: out[i] = fill_rigid(src, dst, gaps[i], stats); break;
-      case Method::Pattern: out[i] = fill_pattern(src, dst, gaps[i], stats); break;
+      case Method::Rigid: out[i] = fill_rigid(src, dst, gaps[i], stats, allowed); break;
+      case Method::Pattern: out[i] = fill_pattern(src, dst, gaps[i], stats, allowed); break;
       default: out[i] = "method not available here";
     }
   }
@@ -211,6 +213,16 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
     std::vector<Gap> all = sim;
     for (size_t i : real) all.push_back(gaps[i]);
     std::sort(all.begin(), all.end(), [](const Gap& a, const Gap& b) { return a.start < b.start; });
+    // The donors each real gap really has: measured throughout it and at its
+    // measured ends. Its simulated gaps may only use those.
+    std::map<size_t, std::vector<char>> donors;
+    for (size_t i : real) {
+      const int first = std::max(0, gaps[i].start - 1), last = std::min(frames - 1, gaps[i].end + 1);
+      std::vector<char>& ok = donors[i];
+      ok.assign(trial.num_markers(), 1);
+      for (size_t d = 0; d < ok.size(); ++d)
+        for (int f = first; f <= last && ok[d]; ++f) ok[d] = !trial.missing(f, static_cast<int>(d));
+    }
     for (Method method : candidates) {
       punch();
       // Errors of each simulated gap, measured right after it is filled; the
@@ -234,7 +246,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
         for (size_t k = 0; k < sim.size(); ++k) score(k);
       } else {
         for (size_t k = 0; k < sim.size(); ++k) {
-          apply_method(method, w, w, {sim[k]}, opt, stats);
+          apply_method(method, w, w, {sim[k]}, opt, stats, &donors[owner[k]]);
           score(k);
           for (int f = sim[k].start; f <= sim[k].end; ++f)
             for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;

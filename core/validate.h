@@ -18,7 +18,8 @@ namespace gapless {
 // and it fills every gap of the gaps' markers.
 std::vector<std::string> apply_method(Method method, const Trial& src, Trial& dst,
                                       const std::vector<Gap>& gaps, const FillOptions& options,
-                                      const DonorStats& stats);
+                                      const DonorStats& stats,
+                                      const std::vector<char>* allowed_donors = nullptr);
 
 // Expected errors per gap (same order as `gaps`) for each of `candidates`.
 std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const std::vector<Gap>& gaps,

@@ -59,6 +59,7 @@ TEST(EdgeCases, TwoMarkersAtTheSamePosition) {
     Result<FillReport> r = fill(c, o);
     ASSERT_TRUE(r.ok());
     expect_honest(c, *r);
+    if (method == Method::Rigid) continue;  // these markers are not a rigid body: may refuse
     ASSERT_TRUE(r->gaps[0].filled) << method_name(method) << ": " << r->gaps[0].reason;
     if (method != Method::Linear && method != Method::Spline)
       EXPECT_LT(max_error(c, truth, 3, 300, 400), 1.0) << method_name(method);

@@ -9,7 +9,18 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
-import { BALANCE_MARKER, BALANCE_TRIAL, GAPPY_TRIAL, cliPath, compareTables, dataDir, deleteMarkerTail, repoRoot, trcValues } from '../../scripts/web/data.mjs';
+import {
+  BALANCE_MARKER,
+  BALANCE_TRIAL,
+  CSV_TRIAL,
+  GAPPY_TRIAL,
+  cliPath,
+  compareTables,
+  dataDir,
+  deleteMarkerTail,
+  repoRoot,
+  numericRows,
+} from '../../scripts/web/data.mjs';
 import { canvasCoverage, chromiumAvailable, launch, statusText, waitForStatus } from './browser.js';
 
 const dist = join(repoRoot, 'dist');
@@ -18,14 +29,16 @@ const data = dataDir();
 const cli = cliPath();
 const withData = data ? it : it.skip;
 if (!data) console.warn('e2e: SKIPPING the tests on real recordings: set GAPLESS_DATA or provide ../shared/data');
-if (!cli) console.warn('e2e: the native CLI is absent ($GAPLESS_CLI or build/cli/gapless): download comparisons are skipped');
+if (!cli)
+  console.warn('e2e: the native CLI is absent ($GAPLESS_CLI or build/cli/gapless): download comparisons are skipped');
 
 const work = mkdtempSync(join(tmpdir(), 'gapless-e2e-'));
 let server;
 const results = {};
 
 beforeAll(async () => {
-  if (!existsSync(join(dist, 'index.html'))) throw new Error('dist/ is missing: run `npm run build:wasm && npm run build` first');
+  if (!existsSync(join(dist, 'index.html')))
+    throw new Error('dist/ is missing: run `npm run build:wasm && npm run build` first');
   if (!chromiumAvailable()) throw new Error('/usr/bin/chromium is missing: apt-get install -y chromium');
   server = await startServer({ root: dist, prefix: '/lab/gapless/' });
 });
@@ -38,6 +51,26 @@ afterAll(async () => {
     writeFileSync(join(repoRoot, 'test-results', 'e2e.json'), JSON.stringify(results, null, 2) + '\n');
   }
 });
+
+// 5 frames, 2 markers, marker A missing in frame 3.
+const TINY_TRC =
+  'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
+  '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
+  [0, 1, 2, 3, 4]
+    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
+    .join('\n') +
+  '\n';
+
+// Records CSP violations on the page.
+const cspWatch = () => {
+  window.__csp = [];
+  document.addEventListener('securitypolicyviolation', (e) =>
+    window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`),
+  );
+};
+
+// The page's default method, spelled for the CLI (whose default is auto).
+const PCA_R2 = ['--method', 'pca', '--strategy', 'r2', '--no-validate'];
 
 // The CLI's exit codes: 0 all filled, 3 filled but some gaps left unfilled.
 function cliFill(inputPath, extraArgs = []) {
@@ -58,7 +91,11 @@ function foreignRequests(requests, allowedOrigin) {
 }
 
 async function openFile(page, path, name) {
-  await page.setInputFiles('[data-testid=file-input]', { name: name || path.split('/').pop(), mimeType: 'text/plain', buffer: readFileSync(path) });
+  await page.setInputFiles('[data-testid=file-input]', {
+    name: name || path.split('/').pop(),
+    mimeType: 'text/plain',
+    buffer: readFileSync(path),
+  });
   return waitForStatus(page, /^(Opened|Could not open)/);
 }
 
@@ -90,186 +127,241 @@ describe('dist/ served from a sub-path', () => {
     try {
       await b.page.goto(server.url);
       await waitForStatus(b.page, /^Ready/);
-      await b.page.setInputFiles('[data-testid=file-input]', { name: 'broken.trc', mimeType: 'text/plain', buffer: Buffer.from('PathFileType\t4\t(X/Y/Z)\tbroken.trc\nDataRate\n') });
+      await b.page.setInputFiles('[data-testid=file-input]', {
+        name: 'broken.trc',
+        mimeType: 'text/plain',
+        buffer: Buffer.from('PathFileType\t4\t(X/Y/Z)\tbroken.trc\nDataRate\n'),
+      });
       await b.page.waitForSelector('[data-testid=error]:not([hidden])');
       const message = await b.page.textContent('[data-testid=error]');
       expect(message).toMatch(/^Cannot read "broken\.trc": .+/);
       expect(await b.page.isVisible('[data-testid=error]')).toBe(true);
-      await b.page.setInputFiles('[data-testid=file-input]', { name: 'photo.trc', mimeType: 'image/png', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 13, 10, 26, 10, 0, 0]) });
+      await b.page.setInputFiles('[data-testid=file-input]', {
+        name: 'photo.trc',
+        mimeType: 'image/png',
+        buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 13, 10, 26, 10, 0, 0]),
+      });
       await b.page.waitForFunction(() => /photo\.trc/.test(document.querySelector('[data-testid=error]').textContent));
       expect(await b.page.textContent('[data-testid=error]')).toMatch(/It looks like a PNG image\./);
       expect(await b.page.isDisabled('[data-testid=fill-button]')).toBe(true);
-    } finally {
-      await b.close();
-    }
-  });
 
-  withData('opens a trial with real gaps, fills it, shows table, viewer and chart, downloads what the CLI writes', async () => {
-    const b = await launch();
-    try {
-      const origin = new URL(server.url).origin;
-      await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
-      const input = join(data, GAPPY_TRIAL);
-      expect(await openFile(b.page, input)).toMatch(/^Opened dataWithBlanksForMissingMarkers\.trc: 40 gaps/);
-      const summary = await b.page.textContent('#summary');
-      expect(summary).toMatch(/Markers40/);
-      expect(summary).toMatch(/Frames464/);
-      expect(summary).toMatch(/Rate250 Hz/);
-      expect(await b.page.locator('.gap-row').count()).toBe(40);
-
-      // clicking a gap-overview row selects the marker
-      await b.page.click('.gap-row[data-marker="3"]');
-      expect(await b.page.getAttribute('.gap-row[data-marker="3"]', 'aria-selected')).toBe('true');
-
-      expect(await b.page.inputValue('[data-testid=method-select]')).toBe('pca-r2');
-      await b.page.click('[data-testid=fill-button]');
-      const status = await waitForStatus(b.page, /filled$/);
-      const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
-      expect(fillMs).toBeGreaterThan(0);
-      results.gappyTrialFillMsBrowser = fillMs;
-      results.gappyTrialStatus = status;
-
-      const rows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) => trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)));
-      expect(rows.length).toBe(40);
-      for (const r of rows) expect(r[6]).toMatch(/^(filled|not filled: .+)$/);
-      const filledRows = rows.filter((r) => r[6] === 'filled').length;
-      expect(status).toContain(`${filledRows} filled`);
-
-      // viewer: something drawn on the WebGL canvas
-      await b.page.waitForTimeout(200);
-      const cov = await canvasCoverage(b.page);
-      expect(cov.width).toBeGreaterThan(300);
-      expect(cov.differ).toBeGreaterThan(200);
-      // charts: three uPlot canvases
-      expect(await b.page.locator('[data-testid=chart] canvas').count()).toBe(3);
-
-      // keyboard: arrows step frames, space plays and pauses
-      await b.page.click('body', { position: { x: 640, y: 10 } });
-      const label0 = await b.page.textContent('#frame-label');
-      await b.page.keyboard.press('ArrowRight');
-      await b.page.keyboard.press('ArrowRight');
-      expect(await b.page.evaluate(() => window.gapless.state.frame)).toBe(2);
-      expect(await b.page.textContent('#frame-label')).not.toBe(label0);
-      await b.page.keyboard.press(' ');
-      await b.page.waitForTimeout(300);
-      await b.page.keyboard.press(' ');
-      const frameAfterPlay = await b.page.evaluate(() => window.gapless.state.frame);
-      expect(frameAfterPlay).toBeGreaterThan(2);
-      // chart -> viewer: a click on the X chart moves the frame
-      const over = b.page.locator('[data-testid=chart] .u-over').first();
-      const box = await over.boundingBox();
-      await b.page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);
-      const frameFromChart = await b.page.evaluate(() => window.gapless.state.frame);
-      expect(frameFromChart).toBeGreaterThan(300);
-      expect(await b.page.evaluate(() => window.gapless.viewer.frame)).toBe(frameFromChart);
-
-      // downloads through Blob URLs, revoked afterwards
-      await b.page.evaluate(() => {
-        window.__blobs = { created: 0, revoked: 0 };
-        const create = URL.createObjectURL.bind(URL);
-        const revoke = URL.revokeObjectURL.bind(URL);
-        URL.createObjectURL = (o) => (window.__blobs.created++, create(o));
-        URL.revokeObjectURL = (u) => (window.__blobs.revoked++, revoke(u));
-      });
-      const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
-      expect(download.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled.trc');
-      const downloaded = readFileSync(await download.path(), 'utf8');
-      const [reportDl] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=report-button]')]);
-      expect(reportDl.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled_report.json');
-      const report = JSON.parse(readFileSync(await reportDl.path(), 'utf8'));
-      expect(report.gaps.length).toBe(40);
-      expect(report.gaps[0]).toHaveProperty('status');
-      await b.page.waitForTimeout(1300);
-      expect(await b.page.evaluate(() => window.__blobs)).toEqual({ created: 2, revoked: 2 });
-
-      if (cli) {
-        const copy = join(work, 'gappy.trc');
-        writeFileSync(copy, readFileSync(input));
-        const ref = cliFill(copy);
-        const cmp = compareTables(trcValues(downloaded), trcValues(ref.text));
-        results.gappyTrialMaxDiffVsCli = cmp.maxDiff;
-        results.gappyTrialIdenticalToCli = downloaded === ref.text;
-        expect(cmp.shapeMismatch).toBe(false);
-        expect(cmp.nanMismatch).toBe(0);
-        expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
-      }
-      expect(foreignRequests(b.requests, origin)).toEqual([]);
-      expect(b.errors).toEqual([]);
-    } finally {
-      await b.close();
-    }
-  });
-
-  withData('the balance trial (RKNE deleted for its last 50 %): Example button, no long task during the fill, time vs native', async () => {
-    const b = await launch({
-      initScript: () => {
-        window.__longTasks = [];
-        try {
-          new PerformanceObserver((list) => {
-            for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
-          }).observe({ type: 'longtask', buffered: true });
-        } catch (e) {
-          window.__longTasks = null;
+      // drag-and-drop anywhere on the page opens a file and clears the error
+      await b.page.evaluate((text) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([text], 'dropped.trc', { type: 'text/plain' }));
+        const target = document.querySelector('.stage');
+        for (const type of ['dragenter', 'dragover', 'drop']) {
+          target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
         }
-      },
-    });
-    try {
-      await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
-      expect(await b.page.isVisible('[data-testid=example-button]')).toBe(true);
-      await b.page.click('[data-testid=example-button]');
-      expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(/^Opened OneLegBalancing_RKNE_deleted_last_50pct\.trc: 1 gap in 1 marker/);
-      await b.page.waitForTimeout(300);
-      const runs = [];
-      for (let run = 0; run < 3; run++) {
-        const t0 = await b.page.evaluate(() => performance.now());
-        await b.page.click('[data-testid=fill-button]');
-        await waitForStatus(b.page, /filled$/);
-        const t1 = await b.page.evaluate(() => performance.now());
-        const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
-        const long = (await b.page.evaluate(() => window.__longTasks)) ?? [];
-        const during = long.filter((t) => t.start + t.duration >= t0 && t.start <= t1);
-        runs.push({ fillMs, pageMs: t1 - t0, longTasksDuringFill: during });
-        // reset the status so the next wait sees a new fill
-        await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
-      }
-      const longTaskSupported = (await b.page.evaluate(() => window.__longTasks)) !== null;
-      expect(longTaskSupported).toBe(true);
-      const gapRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) => trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)));
-      expect(gapRows).toEqual([[BALANCE_MARKER, '2151', '4300', '2150', '8.9583', 'pca', 'filled']]);
-      results.balanceBrowserRuns = runs;
-      const maxLong = Math.max(0, ...runs.flatMap((r) => r.longTasksDuringFill.map((t) => t.duration)));
-      results.balanceMaxLongTaskMsDuringFill = maxLong;
-      expect(maxLong).toBeLessThanOrEqual(100);
-
-      // the same values as the CLI, and the time against the native CLI
-      const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
-      const downloaded = readFileSync(await download.path(), 'utf8');
-      const { text } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
-      if (cli) {
-        const input = join(work, 'balance.trc');
-        writeFileSync(input, text);
-        const native = [cliFill(input), cliFill(input), cliFill(input)];
-        const nativeMs = Math.min(...native.map((n) => n.ms));
-        const browserMs = Math.min(...runs.map((r) => r.fillMs));
-        results.balanceNativeCliMs = nativeMs;
-        results.balanceBrowserFillMs = browserMs;
-        results.balanceBrowserOverNative = browserMs / nativeMs;
-        const cmp = compareTables(trcValues(downloaded), trcValues(native[0].text));
-        results.balanceMaxDiffVsCli = cmp.maxDiff;
-        results.balanceIdenticalToCli = downloaded === native[0].text;
-        expect(cmp.nanMismatch).toBe(0);
-        expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
-        // The issue's target is <= 2x native; enforced when GAPLESS_STRICT_PERF=1
-        // (timing on a loaded CI machine is noisy).
-        if (process.env.GAPLESS_STRICT_PERF === '1') expect(browserMs).toBeLessThanOrEqual(2 * nativeMs);
-      }
-      expect(foreignRequests(b.requests, new URL(server.url).origin)).toEqual([]);
+      }, TINY_TRC);
+      expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(/^Opened dropped\.trc: 1 gap in 1 marker/);
+      expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
     } finally {
       await b.close();
     }
   });
+
+  withData(
+    'opens a trial with real gaps (Vicon CSV), fills it, shows table, viewer and chart, downloads what the CLI writes',
+    async () => {
+      const b = await launch({ initScript: cspWatch });
+      try {
+        const origin = new URL(server.url).origin;
+        await b.page.goto(server.url);
+        await waitForStatus(b.page, /^Ready/);
+        const input = join(data, CSV_TRIAL);
+        expect(await openFile(b.page, input)).toMatch(/^Opened markers\.csv: 34 gaps/);
+        const summary = await b.page.textContent('#summary');
+        expect(summary).toMatch(/Markers51/);
+        expect(summary).toMatch(/Frames580/);
+        expect(summary).toMatch(/Rate100 Hz/);
+        expect(await b.page.locator('.gap-row').count()).toBe(51);
+
+        // clicking a gap-overview row selects the marker
+        await b.page.click('.gap-row[data-marker="3"]');
+        expect(await b.page.getAttribute('.gap-row[data-marker="3"]', 'aria-selected')).toBe('true');
+
+        expect(await b.page.inputValue('[data-testid=method-select]')).toBe('pca-r2');
+        await b.page.click('[data-testid=fill-button]');
+        const status = await waitForStatus(b.page, /filled$/);
+        const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
+        expect(fillMs).toBeGreaterThan(0);
+        results.csvTrialFillMsBrowser = fillMs;
+        expect(await b.page.$eval('[data-testid=progress]', (p) => p.value === p.max)).toBe(true);
+        results.csvTrialStatus = status;
+
+        const rows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) =>
+          trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
+        );
+        expect(rows.length).toBe(34);
+        for (const r of rows) expect(r[6]).toMatch(/^(filled|not filled: .+)$/);
+        const filledRows = rows.filter((r) => r[6] === 'filled').length;
+        if (filledRows === rows.length)
+          expect(status).toMatch(new RegExp(`${filledRows} of ${rows.length} gaps filled$`));
+        else
+          expect(status).toMatch(
+            new RegExp(`${rows.length - filledRows} of ${rows.length} gaps not filled, ${filledRows} filled$`),
+          );
+
+        // viewer: something drawn on the WebGL canvas
+        await b.page.waitForTimeout(200);
+        const cov = await canvasCoverage(b.page);
+        expect(cov.width).toBeGreaterThan(300);
+        expect(cov.differ).toBeGreaterThan(200);
+        // charts: three uPlot canvases
+        expect(await b.page.locator('[data-testid=chart] canvas').count()).toBe(3);
+
+        // keyboard: arrows step frames, space plays and pauses
+        await b.page.click('body', { position: { x: 640, y: 10 } });
+        const label0 = await b.page.textContent('#frame-label');
+        await b.page.keyboard.press('ArrowRight');
+        await b.page.keyboard.press('ArrowRight');
+        expect(await b.page.evaluate(() => window.gapless.state.frame)).toBe(2);
+        expect(await b.page.textContent('#frame-label')).not.toBe(label0);
+        await b.page.keyboard.press(' ');
+        await b.page.waitForTimeout(300);
+        await b.page.keyboard.press(' ');
+        const frameAfterPlay = await b.page.evaluate(() => window.gapless.state.frame);
+        expect(frameAfterPlay).toBeGreaterThan(2);
+        // chart -> viewer: a click on the X chart moves the frame
+        const over = b.page.locator('[data-testid=chart] .u-over').first();
+        const box = await over.boundingBox();
+        await b.page.mouse.click(box.x + box.width * 0.75, box.y + box.height / 2);
+        const frameFromChart = await b.page.evaluate(() => window.gapless.state.frame);
+        expect(frameFromChart).toBeGreaterThan(300);
+        expect(await b.page.evaluate(() => window.gapless.viewer.frame)).toBe(frameFromChart);
+        // the up axis was chosen from the data (this Vicon export is Z-up), and can be switched
+        expect(await b.page.inputValue('#up-axis')).toBe('z');
+        await b.page.selectOption('#up-axis', 'y');
+        await b.page.waitForTimeout(200);
+        expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
+        await b.page.selectOption('#up-axis', 'z');
+
+        // downloads through Blob URLs, revoked afterwards
+        await b.page.evaluate(() => {
+          window.__blobs = { created: 0, revoked: 0 };
+          const create = URL.createObjectURL.bind(URL);
+          const revoke = URL.revokeObjectURL.bind(URL);
+          URL.createObjectURL = (o) => (window.__blobs.created++, create(o));
+          URL.revokeObjectURL = (u) => (window.__blobs.revoked++, revoke(u));
+        });
+        const [download] = await Promise.all([
+          b.page.waitForEvent('download'),
+          b.page.click('[data-testid=download-button]'),
+        ]);
+        expect(download.suggestedFilename()).toBe('markers_filled.csv');
+        const downloaded = readFileSync(await download.path(), 'utf8');
+        const [reportDl] = await Promise.all([
+          b.page.waitForEvent('download'),
+          b.page.click('[data-testid=report-button]'),
+        ]);
+        expect(reportDl.suggestedFilename()).toBe('markers_filled_report.json');
+        const report = JSON.parse(readFileSync(await reportDl.path(), 'utf8'));
+        expect(report.gaps.length).toBe(34);
+        expect(report.gaps[0]).toHaveProperty('status');
+        await b.page.waitForTimeout(1300);
+        expect(await b.page.evaluate(() => window.__blobs)).toEqual({ created: 2, revoked: 2 });
+
+        if (cli) {
+          const copy = join(work, 'markers.csv');
+          writeFileSync(copy, readFileSync(input));
+          const ref = cliFill(copy, PCA_R2);
+          const cmp = compareTables(numericRows(downloaded), numericRows(ref.text));
+          results.csvTrialMaxDiffVsCli = cmp.maxDiff;
+          results.csvTrialIdenticalToCli = downloaded === ref.text;
+          expect(cmp.shapeMismatch).toBe(false);
+          expect(cmp.nanMismatch).toBe(0);
+          expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+        }
+        expect(foreignRequests(b.requests, origin)).toEqual([]);
+        expect(await b.page.evaluate(() => window.__csp)).toEqual([]);
+        expect(b.errors).toEqual([]);
+      } finally {
+        await b.close();
+      }
+    },
+  );
+
+  withData(
+    'the balance trial (RKNE deleted for its last 50 %): Example button, no long task during the fill, time vs native',
+    async () => {
+      const b = await launch({
+        initScript: () => {
+          window.__longTasks = [];
+          try {
+            new PerformanceObserver((list) => {
+              for (const e of list.getEntries()) window.__longTasks.push({ start: e.startTime, duration: e.duration });
+            }).observe({ type: 'longtask', buffered: true });
+          } catch (e) {
+            window.__longTasks = null;
+          }
+        },
+      });
+      try {
+        await b.page.goto(server.url);
+        await waitForStatus(b.page, /^Ready/);
+        expect(await b.page.isVisible('[data-testid=example-button]')).toBe(true);
+        await b.page.click('[data-testid=example-button]');
+        expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(
+          /^Opened OneLegBalancing_RKNE_deleted_last_50pct\.trc: 1 gap in 1 marker/,
+        );
+        await b.page.waitForTimeout(300);
+        const runs = [];
+        for (let run = 0; run < 3; run++) {
+          const t0 = await b.page.evaluate(() => performance.now());
+          await b.page.click('[data-testid=fill-button]');
+          await waitForStatus(b.page, /filled$/);
+          const t1 = await b.page.evaluate(() => performance.now());
+          const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
+          const long = (await b.page.evaluate(() => window.__longTasks)) ?? [];
+          const during = long.filter((t) => t.start + t.duration >= t0 && t.start <= t1);
+          runs.push({ fillMs, pageMs: t1 - t0, longTasksDuringFill: during });
+          // reset the status so the next wait sees a new fill
+          await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
+        }
+        const longTaskSupported = (await b.page.evaluate(() => window.__longTasks)) !== null;
+        expect(longTaskSupported).toBe(true);
+        const gapRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) =>
+          trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
+        );
+        expect(gapRows).toEqual([[BALANCE_MARKER, '2151', '4300', '2150', '8.9583', 'pca', 'filled', '—']]);
+        results.balanceBrowserRuns = runs;
+        const maxLong = Math.max(0, ...runs.flatMap((r) => r.longTasksDuringFill.map((t) => t.duration)));
+        results.balanceMaxLongTaskMsDuringFill = maxLong;
+        expect(maxLong).toBeLessThanOrEqual(100);
+
+        // the same values as the CLI, and the time against the native CLI
+        const [download] = await Promise.all([
+          b.page.waitForEvent('download'),
+          b.page.click('[data-testid=download-button]'),
+        ]);
+        const downloaded = readFileSync(await download.path(), 'utf8');
+        const { text } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
+        if (cli) {
+          const input = join(work, 'balance.trc');
+          writeFileSync(input, text);
+          const native = [cliFill(input, PCA_R2), cliFill(input, PCA_R2), cliFill(input, PCA_R2)];
+          const nativeMs = Math.min(...native.map((n) => n.ms));
+          const browserMs = Math.min(...runs.map((r) => r.fillMs));
+          results.balanceNativeCliMs = nativeMs;
+          results.balanceBrowserFillMs = browserMs;
+          results.balanceBrowserOverNative = browserMs / nativeMs;
+          const cmp = compareTables(numericRows(downloaded), numericRows(native[0].text));
+          results.balanceMaxDiffVsCli = cmp.maxDiff;
+          results.balanceIdenticalToCli = downloaded === native[0].text;
+          expect(cmp.nanMismatch).toBe(0);
+          expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+          // The issue's target is <= 2x native; enforced when GAPLESS_STRICT_PERF=1
+          // (timing on a loaded CI machine is noisy).
+          if (process.env.GAPLESS_STRICT_PERF === '1') expect(browserMs).toBeLessThanOrEqual(2 * nativeMs);
+        }
+        expect(foreignRequests(b.requests, new URL(server.url).origin)).toEqual([]);
+      } finally {
+        await b.close();
+      }
+    },
+  );
 
   withData('Cancel terminates the worker, a fresh one fills afterwards', async () => {
     const b = await launch();
@@ -302,14 +394,19 @@ describe('dist/ served from a sub-path', () => {
       await b.page.selectOption('[data-testid=method-select]', 'linear');
       await b.page.click('[data-testid=fill-button]');
       await waitForStatus(b.page, /filled$/);
-      const methods = await b.page.$$eval('[data-testid=gap-table] tbody tr td:nth-child(6)', (tds) => [...new Set(tds.map((td) => td.textContent))]);
+      const methods = await b.page.$$eval('[data-testid=gap-table] tbody tr td:nth-child(6)', (tds) => [
+        ...new Set(tds.map((td) => td.textContent)),
+      ]);
       expect(methods).toEqual(['linear']);
       if (cli) {
-        const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+        const [download] = await Promise.all([
+          b.page.waitForEvent('download'),
+          b.page.click('[data-testid=download-button]'),
+        ]);
         const copy = join(work, 'gappy-linear.trc');
         writeFileSync(copy, readFileSync(input));
         const ref = cliFill(copy, ['--method', 'linear']);
-        const cmp = compareTables(trcValues(readFileSync(await download.path(), 'utf8')), trcValues(ref.text));
+        const cmp = compareTables(numericRows(readFileSync(await download.path(), 'utf8')), numericRows(ref.text));
         expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
         expect(cmp.nanMismatch).toBe(0);
       }
@@ -317,11 +414,81 @@ describe('dist/ served from a sub-path', () => {
       expect(await b.page.isVisible('#p-near')).toBe(true);
       await b.page.selectOption('#p-near', ['RASI', 'LASI']);
       await b.page.selectOption('#p-second', ['RPSI']);
-      await b.page.click('[data-testid=fill-button]');
       await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
       await b.page.click('[data-testid=fill-button]');
       await waitForStatus(b.page, /(filled|failed\.)$/);
       expect(await b.page.isVisible('[data-testid=error]')).toBe(false);
+    } finally {
+      await b.close();
+    }
+  });
+
+  withData(
+    'auto: a method per gap by self-validation, its expected error shown, the same values as the CLI',
+    async () => {
+      // Parity needs the same simulated-gap positions natively and in wasm:
+      // core/validate.cpp must draw them without std::uniform_int_distribution.
+      const b = await launch();
+      try {
+        await b.page.goto(server.url);
+        await waitForStatus(b.page, /^Ready/);
+        const csv = join(data, CSV_TRIAL);
+        await openFile(b.page, csv);
+        await b.page.selectOption('[data-testid=method-select]', 'auto');
+        await b.page.click('[data-testid=fill-button]');
+        await waitForStatus(b.page, /filled$/);
+        const autoRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) =>
+          trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
+        );
+        expect(autoRows.length).toBe(34);
+        expect(autoRows.every((r) => /mm$/.test(r[7]))).toBe(true);
+        results.autoMethodsChosen = [...new Set(autoRows.map((r) => r[5]))];
+        if (cli) {
+          const [download] = await Promise.all([
+            b.page.waitForEvent('download'),
+            b.page.click('[data-testid=download-button]'),
+          ]);
+          const copy = join(work, 'markers-auto.csv');
+          writeFileSync(copy, readFileSync(csv));
+          const ref = cliFill(copy, ['--method', 'auto']);
+          const cmp = compareTables(numericRows(readFileSync(await download.path(), 'utf8')), numericRows(ref.text));
+          results.autoMaxDiffVsCli = cmp.maxDiff;
+          expect(cmp.nanMismatch).toBe(0);
+          expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+        }
+      } finally {
+        await b.close();
+      }
+    },
+  );
+
+  withData('a binary C3D file: filled and downloaded as C3D, the same bytes as the CLI writes', async () => {
+    const b = await launch();
+    try {
+      await b.page.goto(server.url);
+      await waitForStatus(b.page, /^Ready/);
+      const input = join(data, 'btk/Eb015pr.c3d');
+      expect(await openFile(b.page, input)).toMatch(/^Opened Eb015pr\.c3d: 12 gaps/);
+      expect(await b.page.textContent('#summary')).toMatch(/FormatC3D/);
+      await b.page.click('[data-testid=fill-button]');
+      await waitForStatus(b.page, /filled$/);
+      const [download] = await Promise.all([
+        b.page.waitForEvent('download'),
+        b.page.click('[data-testid=download-button]'),
+      ]);
+      expect(download.suggestedFilename()).toBe('Eb015pr_filled.c3d');
+      const bytes = readFileSync(await download.path());
+      if (cli) {
+        const copy = join(work, 'Eb015pr.c3d');
+        writeFileSync(copy, readFileSync(input));
+        const out = `${copy}.cli-out.c3d`;
+        const r = spawnSync(cli, ['fill', copy, '-o', out, ...PCA_R2], { stdio: 'pipe' });
+        expect([0, 3]).toContain(r.status);
+        const ref = readFileSync(out);
+        results.c3dIdenticalToCli = bytes.equals(ref);
+        expect(bytes.length).toBe(ref.length);
+        expect(bytes.equals(ref)).toBe(true);
+      }
     } finally {
       await b.close();
     }
@@ -342,11 +509,11 @@ describe('dist/ served from a sub-path', () => {
       await own.close();
       await b.page.reload();
       await waitForStatus(b.page, /^Ready/);
-      const trc =
-        'PathFileType\t4\t(X/Y/Z)\toffline.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
-        '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
-        [0, 1, 2, 3, 4].map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`).join('\n') + '\n';
-      await b.page.setInputFiles('[data-testid=file-input]', { name: 'offline.trc', mimeType: 'text/plain', buffer: Buffer.from(trc) });
+      await b.page.setInputFiles('[data-testid=file-input]', {
+        name: 'offline.trc',
+        mimeType: 'text/plain',
+        buffer: Buffer.from(TINY_TRC),
+      });
       await waitForStatus(b.page, /^Opened/);
       await b.page.selectOption('[data-testid=method-select]', 'linear');
       await b.page.click('[data-testid=fill-button]');
@@ -361,7 +528,7 @@ describe('dist/ served from a sub-path', () => {
 describe('dist-single/gapless.html from file://', () => {
   it('opens from the disk, fills in a blob worker, draws, and makes no request', async () => {
     if (!existsSync(single)) throw new Error('dist-single/gapless.html is missing: run `npm run build`');
-    const b = await launch();
+    const b = await launch({ initScript: cspWatch });
     try {
       await b.page.goto(pathToFileURL(single).href);
       await waitForStatus(b.page, /^Ready/, 60000);
@@ -373,16 +540,23 @@ describe('dist-single/gapless.html from file://', () => {
         expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);
         await b.page.waitForTimeout(200);
         expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
-        const [download] = await Promise.all([b.page.waitForEvent('download'), b.page.click('[data-testid=download-button]')]);
+        const [download] = await Promise.all([
+          b.page.waitForEvent('download'),
+          b.page.click('[data-testid=download-button]'),
+        ]);
         expect(download.suggestedFilename()).toBe('dataWithBlanksForMissingMarkers_filled.trc');
         if (cli) {
           const copy = join(work, 'gappy-single.trc');
           writeFileSync(copy, readFileSync(join(data, GAPPY_TRIAL)));
-          const cmp = compareTables(trcValues(readFileSync(await download.path(), 'utf8')), trcValues(cliFill(copy).text));
+          const cmp = compareTables(
+            numericRows(readFileSync(await download.path(), 'utf8')),
+            numericRows(cliFill(copy, PCA_R2).text),
+          );
           expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
         }
       }
       expect(foreignRequests(b.requests, 'file')).toEqual([]);
+      expect(await b.page.evaluate(() => window.__csp)).toEqual([]);
       expect(b.errors).toEqual([]);
       results.singleFileStatus = await statusText(b.page);
     } finally {

@@ -80,7 +80,8 @@ export async function statusText(page) {
 
 export async function waitForStatus(page, regex, timeout = 120000) {
   await page.waitForFunction(
-    ([source, flags]) => new RegExp(source, flags).test(document.querySelector('[data-testid=status]').textContent.trim()),
+    ([source, flags]) =>
+      new RegExp(source, flags).test(document.querySelector('[data-testid=status]').textContent.trim()),
     [regex.source, regex.flags],
     { timeout },
   );

@@ -1,12 +1,20 @@
 import { describe, expect, it } from 'vitest';
-import { allSampleKinds, frameAtTime, gapIntervals, markerSeries, sampleKinds, timeAxis } from '../../web/src/chart-data.js';
+import {
+  allSampleKinds,
+  frameAtTime,
+  gapIntervals,
+  markerSeries,
+  sampleKinds,
+  timeAxis,
+} from '../../web/src/chart-data.js';
 
 // 2 markers x 6 frames; marker 1 missing in frames 2..3, filled afterwards.
 function fixture() {
   const m = 2;
   const n = 6;
   const original = new Float64Array(m * n * 3);
-  for (let f = 0; f < n; f++) for (let k = 0; k < m; k++) for (let a = 0; a < 3; a++) original[(f * m + k) * 3 + a] = 10 * f + k + a / 10;
+  for (let f = 0; f < n; f++)
+    for (let k = 0; k < m; k++) for (let a = 0; a < 3; a++) original[(f * m + k) * 3 + a] = 10 * f + k + a / 10;
   const filled = original.slice();
   for (const f of [2, 3]) for (let a = 0; a < 3; a++) original[(f * m + 1) * 3 + a] = NaN;
   return { m, n, original, filled };
@@ -54,7 +62,10 @@ describe('markerSeries', () => {
 describe('gapIntervals and frameAtTime', () => {
   it('shades each gap of the marker, half a frame wider on each side', () => {
     const t = timeAxis(6, 10);
-    const gaps = [{ marker: 1, start: 2, end: 3 }, { marker: 0, start: 0, end: 0 }];
+    const gaps = [
+      { marker: 1, start: 2, end: 3 },
+      { marker: 0, start: 0, end: 0 },
+    ];
     const iv = gapIntervals(gaps, 1, t);
     expect(iv.length).toBe(1);
     expect(iv[0][0]).toBeCloseTo(0.15);

@@ -34,8 +34,12 @@ describe('detectFileType', () => {
 
 describe('describeReadError', () => {
   it('names the file, the problem, and the look of a non-trial file', () => {
-    expect(describeReadError('a.trc', { kind: 'trc' }, 'line 4: no Frame# column')).toBe('Cannot read "a.trc": line 4: no Frame# column.');
-    expect(describeReadError('p.png', { kind: 'png', label: 'a PNG image' }, 'not a trial.')).toBe('Cannot read "p.png": not a trial. It looks like a PNG image.');
+    expect(describeReadError('a.trc', { kind: 'trc' }, 'line 4: no Frame# column')).toBe(
+      'Cannot read "a.trc": line 4: no Frame# column.',
+    );
+    expect(describeReadError('p.png', { kind: 'png', label: 'a PNG image' }, 'not a trial.')).toBe(
+      'Cannot read "p.png": not a trial. It looks like a PNG image.',
+    );
   });
 
   it('extensionOf', () => {

@@ -28,16 +28,39 @@ describe('names and report', () => {
     expect(reportName('walk.trc')).toBe('walk_filled_report.json');
   });
 
-  it('gap rows use the file\'s frame numbers and say why a gap was not filled', () => {
+  it("gap rows use the file's frame numbers and say why a gap was not filled", () => {
     const rows = gapRows(trial, report);
-    expect(rows[0]).toMatchObject({ marker: 'B', firstFrame: 13, lastFrame: 15, frames: 3, seconds: 0.03, method: 'pca', status: 'filled' });
+    expect(rows[0]).toMatchObject({
+      marker: 'B',
+      firstFrame: 13,
+      lastFrame: 15,
+      frames: 3,
+      seconds: 0.03,
+      method: 'pca',
+      status: 'filled',
+    });
     expect(rows[1].status).toBe('not filled: needs data on both sides');
   });
 
   it('the JSON report lists every gap', () => {
-    const r = buildReport({ fileName: 'walk.trc', outputName: 'walk_filled.trc', trial, result: { report }, options: { method: 'pca' }, fillMs: 12.345 });
+    const r = buildReport({
+      fileName: 'walk.trc',
+      outputName: 'walk_filled.trc',
+      trial,
+      result: { report },
+      options: { method: 'pca' },
+      fillMs: 12.345,
+    });
     expect(r.gaps.length).toBe(2);
-    expect(r.gaps[0]).toEqual({ marker: 'B', firstFrame: 13, lastFrame: 15, frames: 3, seconds: 0.03, method: 'pca', status: 'filled' });
+    expect(r.gaps[0]).toEqual({
+      marker: 'B',
+      firstFrame: 13,
+      lastFrame: 15,
+      frames: 3,
+      seconds: 0.03,
+      method: 'pca',
+      status: 'filled',
+    });
     expect(r.fillMs).toBe(12.3);
     expect(JSON.parse(JSON.stringify(r))).toEqual(r);
   });
@@ -45,17 +68,33 @@ describe('names and report', () => {
 
 describe('fill options', () => {
   it('defaults to PCA R2', () => {
-    expect(buildFillOptions('pca-r2')).toEqual({ method: 'pca', strategy: 'r2', sigmaMm: 200, gappedWeight: 0.02, minCumSv: 0.99, basis: 'reference', distalThreshold: 0.5 });
+    expect(buildFillOptions('pca-r2')).toEqual({
+      method: 'pca',
+      strategy: 'r2',
+      sigmaMm: 200,
+      gappedWeight: 0.02,
+      minCumSv: 0.99,
+      basis: 'reference',
+      distalThreshold: 0.5,
+    });
     expect(buildFillOptions('nonsense').method).toBe('pca');
   });
 
   it('pca2013 carries the neighbour lists and weights', () => {
     expect(buildFillOptions('pca2013', { near: ['A'], second: ['B', 'C'], nearWeight: '8', numPcs: '12' })).toEqual({
-      method: 'pca2013', near: ['A'], second: ['B', 'C'], nearWeight: 8, secondWeight: 5, numPcs: 12,
+      method: 'pca2013',
+      near: ['A'],
+      second: ['B', 'C'],
+      nearWeight: 8,
+      secondWeight: 5,
+      numPcs: 12,
     });
     expect(buildFillOptions('linear')).toEqual({ method: 'linear' });
-    expect(parameterGroups('pca-r1')).toEqual(['pca']);
-    expect(parameterGroups('spline')).toEqual([]);
+    expect(parameterGroups('pca-r1')).toEqual(['pca', 'validate']);
+    expect(parameterGroups('spline')).toEqual(['validate']);
+    expect(parameterGroups('auto')).toEqual([]);
+    expect(buildFillOptions('auto', { validate: true })).toEqual({ method: 'auto' });
+    expect(buildFillOptions('rigid', { validate: true })).toEqual({ method: 'rigid', validate: true });
   });
 
   it('suggests the nearest markers as neighbours', () => {
@@ -83,7 +122,7 @@ describe('geometry', () => {
     }
     return xyz;
   }
-  it('chooses Y-up or Z-up from the body\'s height', () => {
+  it("chooses Y-up or Z-up from the body's height", () => {
     expect(chooseUpAxis(standing('y'), 4, 50)).toBe('y');
     expect(chooseUpAxis(standing('z'), 4, 50)).toBe('z');
   });

@@ -27,13 +27,20 @@ function fakeTrial() {
 }
 
 function fakeEngine() {
+  let handles = 0;
+  const open = new Set();
   return {
     version: () => 'test',
-    parse: vi.fn((bytes) => {
+    openHandles: open,
+    open: vi.fn((bytes) => {
       if (new TextDecoder().decode(bytes).startsWith('bad')) throw new Error('line 1: not a TRC header');
-      return fakeTrial();
+      const handle = ++handles;
+      open.add(handle);
+      return { ...fakeTrial(), handle, text: new TextDecoder().decode(bytes) };
     }),
-    fill: vi.fn((bytes, options, progress) => {
+    close: vi.fn((handle) => open.delete(handle)),
+    fillOpened: vi.fn((handle, options, progress) => {
+      if (!open.has(handle)) throw new Error(`no open trial with handle ${handle}`);
       if (options.method === 'boom') throw new Error('unknown method "boom"');
       progress(1, 2, 'LPSI');
       progress(2, 2, 'RASI');
@@ -41,8 +48,13 @@ function fakeEngine() {
       return {
         ok: true,
         xyz,
-        report: { gaps: [{ marker: 2, start: 1, end: 2, method: 'pca', filled: true, reason: '' }], warnings: [], filledCount: 1, unfilledCount: 0 },
-        output: 'filled text',
+        report: {
+          gaps: [{ marker: 2, start: 1, end: 2, method: 'pca', filled: true, reason: '' }],
+          warnings: [],
+          filledCount: 1,
+          unfilledCount: 0,
+        },
+        output: new TextEncoder().encode('filled text'),
         extension: 'trc',
         timings: { parseMs: 1, fillMs: 2, writeMs: 3 },
       };
@@ -92,8 +104,9 @@ describe('createHandler (worker side)', () => {
     expect(filled.fillMs).toBeGreaterThanOrEqual(0);
     expect(filled.report.filledCount).toBe(1);
     expect(sent[3].transfer).toContain(filled.xyz.buffer);
-    // the worker kept the opened bytes: fill did not need them again
-    expect(new TextDecoder().decode(engine.fill.mock.calls[0][0])).toBe('PathFileType');
+    // the worker kept the opened trial: the fill used its handle
+    expect(engine.fillOpened.mock.calls[0][0]).toBe(1);
+    expect(engine.open).toHaveBeenCalledTimes(1);
   });
 
   it('errors become error replies with the message', async () => {
@@ -103,6 +116,21 @@ describe('createHandler (worker side)', () => {
     expect(sent[0].msg).toEqual({ id: 1, type: 'error', message: 'no file is open' });
     await handle({ id: 2, type: 'open', name: 'x', bytes: bytes('bad') }, post);
     expect(sent[1].msg).toEqual({ id: 2, type: 'error', message: 'line 1: not a TRC header' });
+    // a good file, then a bad one: the bad one closes the good one
+    await handle({ id: 20, type: 'open', name: 'a', bytes: bytes('PathFileType') }, post);
+    await handle({ id: 21, type: 'open', name: 'x', bytes: bytes('bad') }, post);
+    await handle({ id: 22, type: 'fill', options: {} }, post);
+    expect(sent.at(-1).msg).toEqual({ id: 22, type: 'error', message: 'no file is open' });
+  });
+
+  it('opening another file closes the previous trial', async () => {
+    const engine = fakeEngine();
+    const handle = createHandler(async () => engine);
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'open', name: 'a', bytes: bytes('PathFileType a') }, post);
+    await handle({ id: 2, type: 'open', name: 'b', bytes: bytes('PathFileType b') }, post);
+    expect(engine.close).toHaveBeenCalledWith(1);
+    expect([...engine.openHandles]).toEqual([2]);
     await handle({ id: 3, type: 'open', name: 'x', bytes: bytes('PathFileType') }, post);
     await handle({ id: 4, type: 'fill', options: { method: 'boom' } }, post);
     expect(sent.at(-1).msg).toEqual({ id: 4, type: 'error', message: 'unknown method "boom"' });
@@ -132,7 +160,10 @@ class FakeWorker {
   postMessage(msg) {
     if (this.terminated) return;
     if (msg.type === 'fill' && this.slowFill) return; // never answers: a long fill
-    setTimeout(() => this.handle(structuredClone(msg), (reply) => !this.terminated && this.onmessage?.({ data: reply })), 0);
+    setTimeout(
+      () => this.handle(structuredClone(msg), (reply) => !this.terminated && this.onmessage?.({ data: reply })),
+      0,
+    );
   }
   terminate() {
     this.terminated = true;
@@ -152,7 +183,7 @@ describe('GaplessClient (page side)', () => {
     client.dispose();
   });
 
-  it('rejects with the worker\'s message', async () => {
+  it("rejects with the worker's message", async () => {
     const client = new GaplessClient(() => new FakeWorker());
     await expect(client.open('x', bytes('bad'))).rejects.toThrow('line 1: not a TRC header');
     client.dispose();

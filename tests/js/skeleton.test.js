@@ -1,9 +1,47 @@
 import { describe, expect, it } from 'vitest';
 import { buildSkeleton, distanceStats, inferEdges, normaliseName, templateEdges } from '../../web/src/skeleton.js';
 
-const PIG = ['LFHD', 'RFHD', 'LBHD', 'RBHD', 'C7', 'T10', 'CLAV', 'STRN', 'RBAK', 'LSHO', 'LUPA', 'LELB', 'LFRA', 'LWRA', 'LWRB', 'LFIN',
-  'RSHO', 'RUPA', 'RELB', 'RFRA', 'RWRA', 'RWRB', 'RFIN', 'LASI', 'RASI', 'LPSI', 'RPSI', 'LTHI', 'LKNE', 'LTIB', 'LANK', 'LHEE', 'LTOE',
-  'RTHI', 'RKNE', 'RTIB', 'RANK', 'RHEE', 'RTOE'];
+const PIG = [
+  'LFHD',
+  'RFHD',
+  'LBHD',
+  'RBHD',
+  'C7',
+  'T10',
+  'CLAV',
+  'STRN',
+  'RBAK',
+  'LSHO',
+  'LUPA',
+  'LELB',
+  'LFRA',
+  'LWRA',
+  'LWRB',
+  'LFIN',
+  'RSHO',
+  'RUPA',
+  'RELB',
+  'RFRA',
+  'RWRA',
+  'RWRB',
+  'RFIN',
+  'LASI',
+  'RASI',
+  'LPSI',
+  'RPSI',
+  'LTHI',
+  'LKNE',
+  'LTIB',
+  'LANK',
+  'LHEE',
+  'LTOE',
+  'RTHI',
+  'RKNE',
+  'RTIB',
+  'RANK',
+  'RHEE',
+  'RTOE',
+];
 
 const key = ([i, j]) => `${i}-${j}`;
 // Segments as a set of "A-B" names; has() ignores the order within a pair.
@@ -31,7 +69,16 @@ describe('templateEdges', () => {
     const prefixed = templateEdges(PIG.map((n) => `Subject:${n}`));
     expect(plain.map(key)).toEqual(prefixed.map(key));
     const pairs = named(PIG, plain);
-    for (const p of ['LASI-RASI', 'LKNE-LTHI', 'LANK-LTIB', 'LHEE-LTOE', 'LELB-LUPA', 'C7-T10', 'LFHD-RFHD', 'RANK-RHEE']) {
+    for (const p of [
+      'LASI-RASI',
+      'LKNE-LTHI',
+      'LANK-LTIB',
+      'LHEE-LTOE',
+      'LELB-LUPA',
+      'C7-T10',
+      'LFHD-RFHD',
+      'RANK-RHEE',
+    ]) {
       expect(pairs.has(p), p).toBe(true);
     }
     // every marker of the full set is on some segment
@@ -47,19 +94,81 @@ describe('templateEdges', () => {
   });
 
   it('knows the OpenSim gait2354 names', () => {
-    const names = ['R.ASIS', 'L.ASIS', 'V.Sacral', 'R.Thigh.Upper', 'R.Thigh.Front', 'R.Knee.Lat', 'R.Shank.Upper', 'R.Ankle.Lat',
-      'R.Heel', 'R.Toe.Tip', 'Sternum', 'R.Acromium', 'L.Acromium', 'Top.Head', 'R.Temple', 'L.Temple'];
+    const names = [
+      'R.ASIS',
+      'L.ASIS',
+      'V.Sacral',
+      'R.Thigh.Upper',
+      'R.Thigh.Front',
+      'R.Knee.Lat',
+      'R.Shank.Upper',
+      'R.Ankle.Lat',
+      'R.Heel',
+      'R.Toe.Tip',
+      'Sternum',
+      'R.Acromium',
+      'L.Acromium',
+      'Top.Head',
+      'R.Temple',
+      'L.Temple',
+    ];
     const pairs = named(names, templateEdges(names));
-    for (const p of ['L.ASIS-R.ASIS', 'R.ASIS-V.Sacral', 'R.Knee.Lat-R.Shank.Upper', 'R.Ankle.Lat-R.Heel', 'R.Acromium-Sternum', 'R.Temple-Top.Head']) {
+    for (const p of [
+      'L.ASIS-R.ASIS',
+      'R.ASIS-V.Sacral',
+      'R.Knee.Lat-R.Shank.Upper',
+      'R.Ankle.Lat-R.Heel',
+      'R.Acromium-Sternum',
+      'R.Temple-Top.Head',
+    ]) {
       expect(pairs.has(p), p).toBe(true);
     }
   });
 
   it('knows the Rajagopal / OpenSim full-body names', () => {
-    const names = ['RASI', 'LASI', 'RPSI', 'LPSI', 'RTH1', 'RTH2', 'RTH3', 'RTB1', 'RTB2', 'RTB3', 'RLFC', 'RMFC', 'RLMAL', 'RMMAL',
-      'RCAL', 'RTOE', 'RMT5', 'RHJC', 'RKJC', 'RAJC', 'RACR', 'LACR', 'C7', 'CLAV', 'RUA1', 'RUA2', 'RUA3', 'RLEL', 'RMEL'];
+    const names = [
+      'RASI',
+      'LASI',
+      'RPSI',
+      'LPSI',
+      'RTH1',
+      'RTH2',
+      'RTH3',
+      'RTB1',
+      'RTB2',
+      'RTB3',
+      'RLFC',
+      'RMFC',
+      'RLMAL',
+      'RMMAL',
+      'RCAL',
+      'RTOE',
+      'RMT5',
+      'RHJC',
+      'RKJC',
+      'RAJC',
+      'RACR',
+      'LACR',
+      'C7',
+      'CLAV',
+      'RUA1',
+      'RUA2',
+      'RUA3',
+      'RLEL',
+      'RMEL',
+    ];
     const pairs = named(names, templateEdges(names));
-    for (const p of ['RTH1-RTH2', 'RTB2-RTB3', 'RLFC-RMFC', 'RLMAL-RMMAL', 'RHJC-RKJC', 'RKJC-RAJC', 'RCAL-RTOE', 'LACR-RACR', 'RLEL-RMEL']) {
+    for (const p of [
+      'RTH1-RTH2',
+      'RTB2-RTB3',
+      'RLFC-RMFC',
+      'RLMAL-RMMAL',
+      'RHJC-RKJC',
+      'RKJC-RAJC',
+      'RCAL-RTOE',
+      'LACR-RACR',
+      'RLEL-RMEL',
+    ]) {
       expect(pairs.has(p), p).toBe(true);
     }
   });
@@ -72,19 +181,28 @@ describe('templateEdges', () => {
 // Two rigid triangles moving independently, plus noise-free rotation, and a
 // marker that is missing half the time.
 function twoBodies(frames = 200) {
-  const bodyA = [[0, 0, 0], [100, 0, 0], [0, 80, 0]];
-  const bodyB = [[0, 0, 0], [60, 0, 0], [0, 0, 50]];
+  const bodyA = [
+    [0, 0, 0],
+    [100, 0, 0],
+    [0, 80, 0],
+  ];
+  const bodyB = [
+    [0, 0, 0],
+    [60, 0, 0],
+    [0, 0, 50],
+  ];
   const m = 6;
   const xyz = new Float64Array(frames * m * 3);
   for (let f = 0; f < frames; f++) {
     const a = f * 0.05;
     const b = -f * 0.03;
-    const place = (pts, angle, offset, first) => pts.forEach(([x, y, z], k) => {
-      const p = (f * m + first + k) * 3;
-      xyz[p] = offset[0] + x * Math.cos(angle) - y * Math.sin(angle);
-      xyz[p + 1] = offset[1] + x * Math.sin(angle) + y * Math.cos(angle);
-      xyz[p + 2] = offset[2] + z;
-    });
+    const place = (pts, angle, offset, first) =>
+      pts.forEach(([x, y, z], k) => {
+        const p = (f * m + first + k) * 3;
+        xyz[p] = offset[0] + x * Math.cos(angle) - y * Math.sin(angle);
+        xyz[p + 1] = offset[1] + x * Math.sin(angle) + y * Math.cos(angle);
+        xyz[p + 2] = offset[2] + z;
+      });
     place(bodyA, a, [0, 0, 1000], 0);
     place(bodyB, b, [300 + 200 * Math.sin(f / 10), 0, 1000], 3);
     if (f % 2) xyz.fill(NaN, (f * m + 5) * 3, (f * m + 6) * 3);
@@ -96,7 +214,7 @@ describe('inferEdges (minimum spanning tree on distance variability)', () => {
   it('joins the markers of each rigid body and not across bodies', () => {
     const { xyz, m, frames } = twoBodies();
     const edges = inferEdges(xyz, m, frames);
-    const sameBody = ([i, j]) => (i < 3) === (j < 3);
+    const sameBody = ([i, j]) => i < 3 === j < 3;
     expect(edges.every(sameBody)).toBe(true);
     // a spanning tree of each body: 2 edges each
     expect(edges.length).toBe(4);

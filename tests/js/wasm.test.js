@@ -1,13 +1,24 @@
 // The built wasm module in Node 20 (given its bytes as wasmBinary): parsing
 // real recordings, errors as JS Errors, and the paper's balance trial filled
 // with the same values as the native CLI.
-import { execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { createEngine } from '../../web/src/engine.js';
-import { BALANCE_MARKER, BALANCE_TRIAL, GAPPY_TRIAL, cliPath, compareTables, dataDir, deleteMarkerTail, repoRoot, trcValues } from '../../scripts/web/data.mjs';
+import { createEngine, outputText } from '../../web/src/engine.js';
+import {
+  BALANCE_MARKER,
+  BALANCE_TRIAL,
+  CSV_TRIAL,
+  GAPPY_TRIAL,
+  cliPath,
+  compareTables,
+  dataDir,
+  deleteMarkerTail,
+  repoRoot,
+  numericRows,
+} from '../../scripts/web/data.mjs';
 
 const generated = join(repoRoot, 'web', 'generated');
 const wasmPath = join(generated, 'gapless.wasm');
@@ -27,11 +38,17 @@ beforeAll(async () => {
 });
 
 describe('wasm module: basics', () => {
+  it('is within the size budget (wasm <= 600 KB)', () => {
+    const size = statSync(wasmPath).size;
+    console.log(`wasm.test: gapless.wasm is ${(size / 1024).toFixed(1)} KiB`);
+    expect(size).toBeLessThanOrEqual(600 * 1024);
+  });
+
   it('loads and reports a version', () => {
     expect(engine.version()).toMatch(/^\d+\.\d+\.\d+/);
   });
 
-  it('turns reader errors into Errors with the core\'s message', () => {
+  it("turns reader errors into Errors with the core's message", () => {
     expect(() => engine.parse('not a trial at all\n1,2\n')).toThrow(Error);
     try {
       engine.parse(new Uint8Array([0x89, 0x50, 0x4e, 0x47, 0, 0, 0]));
@@ -43,7 +60,8 @@ describe('wasm module: basics', () => {
   });
 
   it('rejects bad options with a message, not a crash', () => {
-    const trc = 'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n';
+    const trc =
+      'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n';
     expect(engine.parse(trc).markers).toEqual(['A']);
     expect(() => engine.fill(trc, { method: 'magic' })).toThrow(/unknown method "magic"/);
   });
@@ -57,7 +75,8 @@ describe('wasm module: basics', () => {
   });
 
   it('returns owned copies (they survive later calls and memory growth)', () => {
-    const trc = 'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t\t\t\n';
+    const trc =
+      'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t\t\t\n';
     const t = engine.parse(trc);
     expect(t.xyz).toBeInstanceOf(Float64Array);
     // a large parse forces growth; the first copy must not change
@@ -69,7 +88,7 @@ describe('wasm module: basics', () => {
 });
 
 describe('wasm module: real recordings', () => {
-  withData('reads the trials of ../shared/data with the README\'s counts', () => {
+  withData("reads the trials of ../shared/data with the README's counts", () => {
     const expectCounts = [
       ['opensim-core/dataWithBlanksForMissingMarkers.trc', 40, 464, 40],
       ['opensim-core/std_walking2_markers.trc', 44, 126, 88],
@@ -82,7 +101,7 @@ describe('wasm module: real recordings', () => {
     }
   });
 
-  withData('fills the paper\'s balance trial (one marker deleted for its last 50 %) like the native CLI', () => {
+  withData("fills the paper's balance trial (one marker deleted for its last 50 %) like the native CLI", () => {
     const { text, keep } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
     const progress = [];
     const t0 = performance.now();
@@ -94,11 +113,15 @@ describe('wasm module: real recordings', () => {
     expect(result.xyz.every((v) => Number.isFinite(v))).toBe(true);
     // measured samples are untouched
     const original = engine.parse(text);
+    let changed = 0;
     for (let k = 0; k < original.xyz.length; k++) {
-      if (Number.isFinite(original.xyz[k])) expect(result.xyz[k]).toBe(original.xyz[k]);
+      if (Number.isFinite(original.xyz[k]) && !Object.is(result.xyz[k], original.xyz[k])) changed++;
     }
+    expect(changed).toBe(0);
     if (!cli) {
-      console.warn('wasm.test: SKIPPING the comparison with the native CLI: set GAPLESS_CLI or build build/cli/gapless');
+      console.warn(
+        'wasm.test: SKIPPING the comparison with the native CLI: set GAPLESS_CLI or build build/cli/gapless',
+      );
       return;
     }
     const dir = mkdtempSync(join(tmpdir(), 'gapless-wasm-'));
@@ -106,11 +129,13 @@ describe('wasm module: real recordings', () => {
     const output = join(dir, 'balance_cli.trc');
     writeFileSync(input, text);
     const c0 = performance.now();
-    execFileSync(cli, ['fill', input, '-o', output], { stdio: 'pipe' });
+    execFileSync(cli, ['fill', input, '-o', output, '--method', 'pca', '--no-validate'], { stdio: 'pipe' });
     const cliMs = performance.now() - c0;
     const cliText = readFileSync(output, 'utf8');
-    const cmp = compareTables(trcValues(result.output), trcValues(cliText));
-    console.log(`wasm.test: balance trial fill: wasm ${wasmMs.toFixed(0)} ms in Node (parse ${result.timings.parseMs.toFixed(0)}, fill ${result.timings.fillMs.toFixed(0)}, write ${result.timings.writeMs.toFixed(0)}), native CLI ${cliMs.toFixed(0)} ms; max |diff| ${cmp.maxDiff}; identical text: ${result.output === cliText}`);
+    const cmp = compareTables(numericRows(outputText(result)), numericRows(cliText));
+    console.log(
+      `wasm.test: balance trial fill: wasm ${wasmMs.toFixed(0)} ms in Node (parse ${result.timings.parseMs.toFixed(0)}, fill ${result.timings.fillMs.toFixed(0)}, write ${result.timings.writeMs.toFixed(0)}), native CLI ${cliMs.toFixed(0)} ms; max |diff| ${cmp.maxDiff}; identical text: ${outputText(result) === cliText}`,
+    );
     expect(cmp.shapeMismatch).toBe(false);
     expect(cmp.nanMismatch).toBe(0);
     expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
@@ -119,8 +144,41 @@ describe('wasm module: real recordings', () => {
     // texts agree, and the wasm's own numbers round to them.
     const cliTrial = engine.parse(cliText);
     let maxFilled = 0;
-    for (let k = 0; k < result.xyz.length; k++) maxFilled = Math.max(maxFilled, Math.abs(result.xyz[k] - cliTrial.xyz[k]));
+    for (let k = 0; k < result.xyz.length; k++)
+      maxFilled = Math.max(maxFilled, Math.abs(result.xyz[k] - cliTrial.xyz[k]));
     expect(maxFilled).toBeLessThanOrEqual(0.5e-5 + 1e-9); // written with 5 decimals
+  });
+
+  withData('auto (self-validated choice per gap) fills like the native CLI', () => {
+    // Needs the same simulated-gap positions natively and in wasm:
+    // core/validate.cpp must not use std::uniform_int_distribution (its
+    // algorithm differs between libstdc++ and libc++).
+    if (!cli) return console.warn('wasm.test: SKIPPING auto vs CLI: no native CLI');
+    const text = readFileSync(join(data, CSV_TRIAL));
+    const result = engine.fill(text, { method: 'auto' });
+    const dir = mkdtempSync(join(tmpdir(), 'gapless-auto-'));
+    writeFileSync(join(dir, 'in.csv'), text);
+    spawnSync(cli, ['fill', join(dir, 'in.csv'), '-o', join(dir, 'out.csv'), '--method', 'auto'], { stdio: 'pipe' });
+    const cmp = compareTables(numericRows(outputText(result)), numericRows(readFileSync(join(dir, 'out.csv'), 'utf8')));
+    expect(cmp.nanMismatch).toBe(0);
+    expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+  });
+
+  withData('open once, fill many times: the same output as the one-call fill, the kept trial unchanged', () => {
+    const text = readFileSync(join(data, CSV_TRIAL));
+    const opened = engine.open(text);
+    expect(opened.handle).toBeGreaterThan(0);
+    expect(opened.gaps.length).toBe(34);
+    const once = engine.fill(text, {});
+    const a = engine.fillOpened(opened.handle, {});
+    const b = engine.fillOpened(opened.handle, { method: 'linear' });
+    const c = engine.fillOpened(opened.handle, {});
+    expect(outputText(a)).toBe(outputText(once));
+    expect(outputText(c)).toBe(outputText(a));
+    expect(b.report.gaps.every((g) => g.method === 'linear')).toBe(true);
+    expect(engine.close(opened.handle)).toBe(true);
+    expect(() => engine.fillOpened(opened.handle, {})).toThrow(/no open trial/);
+    expect(engine.close(opened.handle)).toBe(false);
   });
 
   withData('the single-file build (wasm embedded) gives the same output', async () => {
@@ -129,17 +187,23 @@ describe('wasm module: real recordings', () => {
     const text = readFileSync(join(data, GAPPY_TRIAL));
     const a = engine.fill(text, { method: 'pca', strategy: 'r1' });
     const b = single.fill(text, { method: 'pca', strategy: 'r1' });
-    expect(b.output).toBe(a.output);
+    expect(outputText(b)).toBe(outputText(a));
     expect(b.report).toEqual(a.report);
   });
 
   withData('every method runs on a trial with real gaps', () => {
     const text = readFileSync(join(data, GAPPY_TRIAL));
     const markers = engine.parse(text).markers;
-    for (const options of [{ method: 'pca', strategy: 'r2' }, { method: 'pca', strategy: 'r1' }, { method: 'linear' }, { method: 'spline' },
-      { method: 'pca2013', near: markers.slice(0, 2), second: markers.slice(2, 4) }]) {
+    for (const options of [
+      { method: 'pca', strategy: 'r2' },
+      { method: 'pca', strategy: 'r1' },
+      { method: 'linear' },
+      { method: 'spline' },
+      { method: 'pca2013', near: markers.slice(0, 2), second: markers.slice(2, 4) },
+    ]) {
       const r = engine.fill(text, options);
       expect(r.report.gaps.length, JSON.stringify(options)).toBe(40);
+      expect(r.output).toBeInstanceOf(Uint8Array);
       expect(r.output.length).toBeGreaterThan(1000);
     }
     expect(() => engine.fill(text, { method: 'pca2013', near: ['NOPE'] })).toThrow(/NOPE/);
