@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <map>
 #include <random>
 
@@ -47,7 +48,13 @@ int pick_position(const std::vector<Run>& runs, int length, std::vector<char>& t
       total += r.last - length - r.first;
     }
   for (int attempt = 0; total > 0 && attempt < 32; ++attempt) {
-    long k = std::uniform_int_distribution<long>(0, total - 1)(rng);
+    // Not std::uniform_int_distribution: its algorithm differs between
+    // libstdc++ and libc++, and the CLI and the wasm build must pick the same
+    // simulated gaps. mt19937's raw output is specified exactly; two draws
+    // make 64 bits, whose modulo bias for any trial length is < 2^-30.
+    const std::uint64_t hi = rng();  // two statements: the order is fixed
+    const std::uint64_t draw = (hi << 32) | rng();
+    long k = static_cast<long>(draw % static_cast<std::uint64_t>(total));
     int start = -1;
     for (auto [a, b] : ranges) {
       if (k <= b - a) {

@@ -16,11 +16,11 @@ function run(cmd, args) {
 }
 
 run('emcmake', ['cmake', '-S', '.', '-B', buildDir, '-DCMAKE_BUILD_TYPE=Release']);
-run('cmake', ['--build', buildDir, '--parallel', jobs, '--target', 'wasm_gapless', 'wasm_gapless_single']);
+run('cmake', ['--build', buildDir, '--parallel', jobs, '--target', 'wasm_gapless', 'wasm_gapless_single', 'wasm_gapless_debug']);
 
 const out = join(repoRoot, 'web', 'generated');
 mkdirSync(out, { recursive: true });
-for (const f of ['gapless.mjs', 'gapless.wasm', 'gapless-single.mjs']) {
+for (const f of ['gapless.mjs', 'gapless.wasm', 'gapless-single.mjs', 'gapless-debug.mjs', 'gapless-debug.wasm']) {
   copyFileSync(join(buildDir, 'wasm', f), join(out, f));
   console.log(`build:wasm: web/generated/${f} (${(statSync(join(out, f)).size / 1024).toFixed(1)} KiB)`);
 }

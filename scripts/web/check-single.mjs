@@ -11,7 +11,9 @@ if (files.length !== 1 || files[0] !== 'gapless.html') {
   process.exit(1);
 }
 const html = readFileSync(join(dir, 'gapless.html'), 'utf8');
-const refs = [...html.matchAll(/\s(?:src|href)="([^"]*)"/g)].map((m) => m[1]).filter((u) => !u.startsWith('data:') && !u.startsWith('#'));
+const refs = [...html.matchAll(/\s(?:src|href)="([^"]*)"/g)]
+  .map((m) => m[1])
+  .filter((u) => !u.startsWith('data:') && !u.startsWith('#'));
 if (refs.length) {
   console.error(`check-single: gapless.html still references ${refs.join(', ')}`);
   process.exit(1);

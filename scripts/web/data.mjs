@@ -16,6 +16,8 @@ export function dataDir() {
 export const BALANCE_TRIAL = 'federolf2013/OneLegBalancing_18seconds_noGaps.trc';
 export const BALANCE_MARKER = 'RKNE';
 export const GAPPY_TRIAL = 'opensim-core/dataWithBlanksForMissingMarkers.trc';
+// A Vicon Nexus CSV export with interior gaps (all fillable).
+export const CSV_TRIAL = 'pyomeca/markers.csv';
 
 // Blanks the cells of `marker` in every data row from frame index
 // floor(keepFraction * frames) on, in a tab-separated TRC; every other byte
@@ -39,4 +41,42 @@ export function deleteMarkerTail(text, marker, keepFraction = 0.5) {
     lines[i] = cells.join('\t');
   }
   return { text: lines.join(eol), frames, keep, column: (column - 2) / 3 };
+}
+
+// The native CLI for reference outputs: $GAPLESS_CLI, else the lead's
+// build/cli/gapless; null when neither exists.
+export function cliPath() {
+  const candidates = [process.env.GAPLESS_CLI, resolve(repoRoot, 'build', 'cli', 'gapless')].filter(Boolean);
+  return candidates.find((p) => existsSync(p)) || null;
+}
+
+// The numbers of every line that starts with one (TRC or CSV data rows, and
+// header lines such as the rate), split at tabs or commas; empty -> NaN.
+export function numericRows(text) {
+  const rows = [];
+  for (const line of text.split(/\r?\n/)) {
+    if (!/^\s*\d/.test(line)) continue;
+    rows.push(line.split(/\t|,/).map((c) => (c.trim() === '' ? NaN : Number(c))));
+  }
+  return rows;
+}
+
+// Max |a - b| over two parsed tables; NaN must match NaN. Returns
+// {maxDiff, nanMismatch, shapeMismatch}.
+export function compareTables(a, b) {
+  let maxDiff = 0;
+  let nanMismatch = 0;
+  const shapeMismatch = a.length !== b.length || a.some((row, i) => row.length !== b[i]?.length);
+  for (let i = 0; i < Math.min(a.length, b.length); i++) {
+    for (let j = 0; j < Math.min(a[i].length, b[i].length); j++) {
+      const x = a[i][j];
+      const y = b[i][j];
+      if (Number.isNaN(x) || Number.isNaN(y)) {
+        if (Number.isNaN(x) !== Number.isNaN(y)) nanMismatch++;
+      } else {
+        maxDiff = Math.max(maxDiff, Math.abs(x - y));
+      }
+    }
+  }
+  return { maxDiff, nanMismatch, shapeMismatch };
 }

@@ -3,6 +3,7 @@
 // Compresses text and wasm with gzip when the client accepts it (as an
 // intranet web server would) and counts the bytes it sends.
 import { createServer } from 'node:http';
+import { existsSync } from 'node:fs';
 import { readFile, stat } from 'node:fs/promises';
 import { extname, join, normalize, resolve, sep } from 'node:path';
 import { gzipSync } from 'node:zlib';
@@ -26,7 +27,13 @@ const TYPES = {
 const COMPRESSIBLE = new Set(['.html', '.js', '.mjs', '.css', '.wasm', '.json', '.svg', '.trc', '.csv']);
 
 // -> {url, port, close(), log: [{path, status, bytes, encoding}]}
-export async function startServer({ root = join(repoRoot, 'dist'), prefix = '/', host = '127.0.0.1', port = 0, gzip = true } = {}) {
+export async function startServer({
+  root = join(repoRoot, 'dist'),
+  prefix = '/',
+  host = '127.0.0.1',
+  port = 0,
+  gzip = true,
+} = {}) {
   const base = prefix.endsWith('/') ? prefix : `${prefix}/`;
   const rootDir = resolve(root);
   const gzCache = new Map();
@@ -88,6 +95,10 @@ export async function startServer({ root = join(repoRoot, 'dist'), prefix = '/',
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
   const port = Number(process.env.PORT || 8080);
   const root = process.env.GAPLESS_DIST || join(repoRoot, 'dist');
+  if (!existsSync(join(root, 'index.html'))) {
+    console.error(`serve: ${root}/index.html is missing; build first: npm run build:wasm && npm run build`);
+    process.exit(1);
+  }
   const s = await startServer({ root, port, prefix: process.env.GAPLESS_PREFIX || '/' });
   console.log(`Gapless is served at ${s.url}  (dist: ${root}; Ctrl+C to stop)`);
 }

@@ -5,6 +5,7 @@ import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { createEngine, outputText } from '../../web/src/engine.js';
 import {
@@ -27,185 +28,199 @@ const cli = cliPath();
 const withData = data ? it : it.skip;
 if (!data) console.warn('wasm.test: SKIPPING the tests on real recordings: set GAPLESS_DATA or provide ../shared/data');
 
-let engine;
-let module;
+// One suite, two builds (as sql.js does): the release module the page
+// uses, and a debug link of the same objects with runtime assertions on.
+const BUILDS = [
+  { name: 'release', mjs: 'gapless.mjs', wasm: 'gapless.wasm', release: true },
+  { name: 'debug', mjs: 'gapless-debug.mjs', wasm: 'gapless-debug.wasm', release: false },
+];
 
-beforeAll(async () => {
-  if (!existsSync(wasmPath)) throw new Error('web/generated/gapless.wasm is missing: run `npm run build:wasm` first');
-  const { default: createGapless } = await import('../../web/generated/gapless.mjs');
-  module = await createGapless({ wasmBinary: readFileSync(wasmPath) });
-  engine = createEngine(module);
-});
+describe.each(BUILDS)('$name build', (build) => {
+  let engine;
+  let module;
 
-describe('wasm module: basics', () => {
-  it('is within the size budget (wasm <= 600 KB)', () => {
-    const size = statSync(wasmPath).size;
-    console.log(`wasm.test: gapless.wasm is ${(size / 1024).toFixed(1)} KiB`);
-    expect(size).toBeLessThanOrEqual(600 * 1024);
+  beforeAll(async () => {
+    const wasmFile = join(generated, build.wasm);
+    if (!existsSync(wasmFile))
+      throw new Error(`web/generated/${build.wasm} is missing: run \`npm run build:wasm\` first`);
+    const { default: createGapless } = await import(pathToFileURL(join(generated, build.mjs)).href);
+    module = await createGapless({ wasmBinary: readFileSync(wasmFile) });
+    engine = createEngine(module);
   });
 
-  it('loads and reports a version', () => {
-    expect(engine.version()).toMatch(/^\d+\.\d+\.\d+/);
+  describe('wasm module: basics', () => {
+    (build.release ? it : it.skip)('is within the size budget (wasm <= 600 KB)', () => {
+      const size = statSync(wasmPath).size;
+      console.log(`wasm.test: gapless.wasm is ${(size / 1024).toFixed(1)} KiB`);
+      expect(size).toBeLessThanOrEqual(600 * 1024);
+    });
+
+    it('loads and reports a version', () => {
+      expect(engine.version()).toMatch(/^\d+\.\d+\.\d+/);
+    });
+
+    it("turns reader errors into Errors with the core's message", () => {
+      expect(() => engine.parse('not a trial at all\n1,2\n')).toThrow(Error);
+      try {
+        engine.parse(new Uint8Array([0x89, 0x50, 0x4e, 0x47, 0, 0, 0]));
+      } catch (e) {
+        expect(e.name).toBe('GaplessError');
+        expect(e.message.length).toBeGreaterThan(5);
+        expect(typeof e.message).toBe('string');
+      }
+    });
+
+    it('rejects bad options with a message, not a crash', () => {
+      const trc =
+        'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n';
+      expect(engine.parse(trc).markers).toEqual(['A']);
+      expect(() => engine.fill(trc, { method: 'magic' })).toThrow(/unknown method "magic"/);
+    });
+
+    it('survives many errors in a row with a stable heap', () => {
+      const before = module.HEAP8 ? module.HEAP8.length : 0;
+      for (let i = 0; i < 5000; i++) expect(() => engine.parse(`garbage ${i}`)).toThrow();
+      const after = module.HEAP8 ? module.HEAP8.length : 0;
+      expect(after).toBe(before);
+      expect(engine.version()).toMatch(/\d/);
+    });
+
+    it('returns owned copies (they survive later calls and memory growth)', () => {
+      const trc =
+        'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t\t\t\n';
+      const t = engine.parse(trc);
+      expect(t.xyz).toBeInstanceOf(Float64Array);
+      // a large parse forces growth; the first copy must not change
+      expect(() => engine.parse('PathFileType' + 'x'.repeat(1 << 24))).toThrow();
+      expect(Array.from(t.xyz.slice(0, 3))).toEqual([1, 2, 3]);
+      expect(Number.isNaN(t.xyz[3])).toBe(true);
+      expect(t.gaps).toEqual([{ marker: 0, start: 1, end: 1, length: 1, atStart: false, atEnd: true }]);
+    });
   });
 
-  it("turns reader errors into Errors with the core's message", () => {
-    expect(() => engine.parse('not a trial at all\n1,2\n')).toThrow(Error);
-    try {
-      engine.parse(new Uint8Array([0x89, 0x50, 0x4e, 0x47, 0, 0, 0]));
-    } catch (e) {
-      expect(e.name).toBe('GaplessError');
-      expect(e.message.length).toBeGreaterThan(5);
-      expect(typeof e.message).toBe('string');
-    }
-  });
+  describe('wasm module: real recordings', () => {
+    withData("reads the trials of ../shared/data with the README's counts", () => {
+      const expectCounts = [
+        ['opensim-core/dataWithBlanksForMissingMarkers.trc', 40, 464, 40],
+        ['opensim-core/std_walking2_markers.trc', 44, 126, 88],
+        ['pyomeca/markers.csv', 51, 580, 34],
+        [BALANCE_TRIAL, 37, 4300, 0],
+      ];
+      for (const [file, markers, frames, gaps] of expectCounts) {
+        const t = engine.parse(readFileSync(join(data, file)));
+        expect([file, t.markers.length, t.numFrames, t.gaps.length]).toEqual([file, markers, frames, gaps]);
+      }
+    });
 
-  it('rejects bad options with a message, not a crash', () => {
-    const trc =
-      'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t1\t2\t3\n';
-    expect(engine.parse(trc).markers).toEqual(['A']);
-    expect(() => engine.fill(trc, { method: 'magic' })).toThrow(/unknown method "magic"/);
-  });
-
-  it('survives many errors in a row with a stable heap', () => {
-    const before = module.HEAP8 ? module.HEAP8.length : 0;
-    for (let i = 0; i < 5000; i++) expect(() => engine.parse(`garbage ${i}`)).toThrow();
-    const after = module.HEAP8 ? module.HEAP8.length : 0;
-    expect(after).toBe(before);
-    expect(engine.version()).toMatch(/\d/);
-  });
-
-  it('returns owned copies (they survive later calls and memory growth)', () => {
-    const trc =
-      'PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t1\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n2\t0.01\t\t\t\n';
-    const t = engine.parse(trc);
-    expect(t.xyz).toBeInstanceOf(Float64Array);
-    // a large parse forces growth; the first copy must not change
-    expect(() => engine.parse('PathFileType' + 'x'.repeat(1 << 24))).toThrow();
-    expect(Array.from(t.xyz.slice(0, 3))).toEqual([1, 2, 3]);
-    expect(Number.isNaN(t.xyz[3])).toBe(true);
-    expect(t.gaps).toEqual([{ marker: 0, start: 1, end: 1, length: 1, atStart: false, atEnd: true }]);
-  });
-});
-
-describe('wasm module: real recordings', () => {
-  withData("reads the trials of ../shared/data with the README's counts", () => {
-    const expectCounts = [
-      ['opensim-core/dataWithBlanksForMissingMarkers.trc', 40, 464, 40],
-      ['opensim-core/std_walking2_markers.trc', 44, 126, 88],
-      ['pyomeca/markers.csv', 51, 580, 34],
-      [BALANCE_TRIAL, 37, 4300, 0],
-    ];
-    for (const [file, markers, frames, gaps] of expectCounts) {
-      const t = engine.parse(readFileSync(join(data, file)));
-      expect([file, t.markers.length, t.numFrames, t.gaps.length]).toEqual([file, markers, frames, gaps]);
-    }
-  });
-
-  withData("fills the paper's balance trial (one marker deleted for its last 50 %) like the native CLI", () => {
-    const { text, keep } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
-    const progress = [];
-    const t0 = performance.now();
-    const result = engine.fill(text, {}, (done, total, marker) => progress.push([done, total, marker]));
-    const wasmMs = performance.now() - t0;
-    expect(progress).toEqual([[1, 1, BALANCE_MARKER]]);
-    expect(result.report.filledCount).toBe(1);
-    expect(result.report.gaps[0]).toMatchObject({ start: keep, end: 4299, filled: true });
-    expect(result.xyz.every((v) => Number.isFinite(v))).toBe(true);
-    // measured samples are untouched
-    const original = engine.parse(text);
-    let changed = 0;
-    for (let k = 0; k < original.xyz.length; k++) {
-      if (Number.isFinite(original.xyz[k]) && !Object.is(result.xyz[k], original.xyz[k])) changed++;
-    }
-    expect(changed).toBe(0);
-    if (!cli) {
-      console.warn(
-        'wasm.test: SKIPPING the comparison with the native CLI: set GAPLESS_CLI or build build/cli/gapless',
+    withData("fills the paper's balance trial (one marker deleted for its last 50 %) like the native CLI", () => {
+      const { text, keep } = deleteMarkerTail(readFileSync(join(data, BALANCE_TRIAL), 'utf8'), BALANCE_MARKER, 0.5);
+      const progress = [];
+      const t0 = performance.now();
+      const result = engine.fill(text, {}, (done, total, marker) => progress.push([done, total, marker]));
+      const wasmMs = performance.now() - t0;
+      expect(progress).toEqual([[1, 1, BALANCE_MARKER]]);
+      expect(result.report.filledCount).toBe(1);
+      expect(result.report.gaps[0]).toMatchObject({ start: keep, end: 4299, filled: true });
+      expect(result.xyz.every((v) => Number.isFinite(v))).toBe(true);
+      // measured samples are untouched
+      const original = engine.parse(text);
+      let changed = 0;
+      for (let k = 0; k < original.xyz.length; k++) {
+        if (Number.isFinite(original.xyz[k]) && !Object.is(result.xyz[k], original.xyz[k])) changed++;
+      }
+      expect(changed).toBe(0);
+      if (!cli) {
+        console.warn(
+          'wasm.test: SKIPPING the comparison with the native CLI: set GAPLESS_CLI or build build/cli/gapless',
+        );
+        return;
+      }
+      const dir = mkdtempSync(join(tmpdir(), 'gapless-wasm-'));
+      const input = join(dir, 'balance_gap.trc');
+      const output = join(dir, 'balance_cli.trc');
+      writeFileSync(input, text);
+      const c0 = performance.now();
+      execFileSync(cli, ['fill', input, '-o', output, '--method', 'pca', '--no-validate'], { stdio: 'pipe' });
+      const cliMs = performance.now() - c0;
+      const cliText = readFileSync(output, 'utf8');
+      const cmp = compareTables(numericRows(outputText(result)), numericRows(cliText));
+      console.log(
+        `wasm.test (${build.name}): balance trial fill: wasm ${wasmMs.toFixed(0)} ms in Node (parse ${result.timings.parseMs.toFixed(0)}, fill ${result.timings.fillMs.toFixed(0)}, write ${result.timings.writeMs.toFixed(0)}), native CLI ${cliMs.toFixed(0)} ms; max |diff| ${cmp.maxDiff}; identical text: ${outputText(result) === cliText}`,
       );
-      return;
-    }
-    const dir = mkdtempSync(join(tmpdir(), 'gapless-wasm-'));
-    const input = join(dir, 'balance_gap.trc');
-    const output = join(dir, 'balance_cli.trc');
-    writeFileSync(input, text);
-    const c0 = performance.now();
-    execFileSync(cli, ['fill', input, '-o', output, '--method', 'pca', '--no-validate'], { stdio: 'pipe' });
-    const cliMs = performance.now() - c0;
-    const cliText = readFileSync(output, 'utf8');
-    const cmp = compareTables(numericRows(outputText(result)), numericRows(cliText));
-    console.log(
-      `wasm.test: balance trial fill: wasm ${wasmMs.toFixed(0)} ms in Node (parse ${result.timings.parseMs.toFixed(0)}, fill ${result.timings.fillMs.toFixed(0)}, write ${result.timings.writeMs.toFixed(0)}), native CLI ${cliMs.toFixed(0)} ms; max |diff| ${cmp.maxDiff}; identical text: ${outputText(result) === cliText}`,
-    );
-    expect(cmp.shapeMismatch).toBe(false);
-    expect(cmp.nanMismatch).toBe(0);
-    expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
-    // The filled values themselves (full precision, before text rounding),
-    // read back through the CLI's file where the text allows: the output
-    // texts agree, and the wasm's own numbers round to them.
-    const cliTrial = engine.parse(cliText);
-    let maxFilled = 0;
-    for (let k = 0; k < result.xyz.length; k++)
-      maxFilled = Math.max(maxFilled, Math.abs(result.xyz[k] - cliTrial.xyz[k]));
-    expect(maxFilled).toBeLessThanOrEqual(0.5e-5 + 1e-9); // written with 5 decimals
-  });
+      expect(cmp.shapeMismatch).toBe(false);
+      expect(cmp.nanMismatch).toBe(0);
+      expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+      // The filled values themselves (full precision, before text rounding),
+      // read back through the CLI's file where the text allows: the output
+      // texts agree, and the wasm's own numbers round to them.
+      const cliTrial = engine.parse(cliText);
+      let maxFilled = 0;
+      for (let k = 0; k < result.xyz.length; k++)
+        maxFilled = Math.max(maxFilled, Math.abs(result.xyz[k] - cliTrial.xyz[k]));
+      expect(maxFilled).toBeLessThanOrEqual(0.5e-5 + 1e-9); // written with 5 decimals
+    });
 
-  withData('auto (self-validated choice per gap) fills like the native CLI', () => {
-    // Needs the same simulated-gap positions natively and in wasm:
-    // core/validate.cpp must not use std::uniform_int_distribution (its
-    // algorithm differs between libstdc++ and libc++).
-    if (!cli) return console.warn('wasm.test: SKIPPING auto vs CLI: no native CLI');
-    const text = readFileSync(join(data, CSV_TRIAL));
-    const result = engine.fill(text, { method: 'auto' });
-    const dir = mkdtempSync(join(tmpdir(), 'gapless-auto-'));
-    writeFileSync(join(dir, 'in.csv'), text);
-    spawnSync(cli, ['fill', join(dir, 'in.csv'), '-o', join(dir, 'out.csv'), '--method', 'auto'], { stdio: 'pipe' });
-    const cmp = compareTables(numericRows(outputText(result)), numericRows(readFileSync(join(dir, 'out.csv'), 'utf8')));
-    expect(cmp.nanMismatch).toBe(0);
-    expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
-  });
+    withData('auto (self-validated choice per gap) fills like the native CLI', () => {
+      // Needs the same simulated-gap positions natively and in wasm:
+      // core/validate.cpp must not use std::uniform_int_distribution (its
+      // algorithm differs between libstdc++ and libc++).
+      if (!cli) return console.warn('wasm.test: SKIPPING auto vs CLI: no native CLI');
+      const text = readFileSync(join(data, CSV_TRIAL));
+      const result = engine.fill(text, { method: 'auto' });
+      const dir = mkdtempSync(join(tmpdir(), 'gapless-auto-'));
+      writeFileSync(join(dir, 'in.csv'), text);
+      spawnSync(cli, ['fill', join(dir, 'in.csv'), '-o', join(dir, 'out.csv'), '--method', 'auto'], { stdio: 'pipe' });
+      const cmp = compareTables(
+        numericRows(outputText(result)),
+        numericRows(readFileSync(join(dir, 'out.csv'), 'utf8')),
+      );
+      expect(cmp.nanMismatch).toBe(0);
+      expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
+    });
 
-  withData('open once, fill many times: the same output as the one-call fill, the kept trial unchanged', () => {
-    const text = readFileSync(join(data, CSV_TRIAL));
-    const opened = engine.open(text);
-    expect(opened.handle).toBeGreaterThan(0);
-    expect(opened.gaps.length).toBe(34);
-    const once = engine.fill(text, {});
-    const a = engine.fillOpened(opened.handle, {});
-    const b = engine.fillOpened(opened.handle, { method: 'linear' });
-    const c = engine.fillOpened(opened.handle, {});
-    expect(outputText(a)).toBe(outputText(once));
-    expect(outputText(c)).toBe(outputText(a));
-    expect(b.report.gaps.every((g) => g.method === 'linear')).toBe(true);
-    expect(engine.close(opened.handle)).toBe(true);
-    expect(() => engine.fillOpened(opened.handle, {})).toThrow(/no open trial/);
-    expect(engine.close(opened.handle)).toBe(false);
-  });
+    withData('open once, fill many times: the same output as the one-call fill, the kept trial unchanged', () => {
+      const text = readFileSync(join(data, CSV_TRIAL));
+      const opened = engine.open(text);
+      expect(opened.handle).toBeGreaterThan(0);
+      expect(opened.gaps.length).toBe(34);
+      const once = engine.fill(text, {});
+      const a = engine.fillOpened(opened.handle, {});
+      const b = engine.fillOpened(opened.handle, { method: 'linear' });
+      const c = engine.fillOpened(opened.handle, {});
+      expect(outputText(a)).toBe(outputText(once));
+      expect(outputText(c)).toBe(outputText(a));
+      expect(b.report.gaps.every((g) => g.method === 'linear')).toBe(true);
+      expect(engine.close(opened.handle)).toBe(true);
+      expect(() => engine.fillOpened(opened.handle, {})).toThrow(/no open trial/);
+      expect(engine.close(opened.handle)).toBe(false);
+    });
 
-  withData('the single-file build (wasm embedded) gives the same output', async () => {
-    const { default: createSingle } = await import('../../web/generated/gapless-single.mjs');
-    const single = createEngine(await createSingle({}));
-    const text = readFileSync(join(data, GAPPY_TRIAL));
-    const a = engine.fill(text, { method: 'pca', strategy: 'r1' });
-    const b = single.fill(text, { method: 'pca', strategy: 'r1' });
-    expect(outputText(b)).toBe(outputText(a));
-    expect(b.report).toEqual(a.report);
-  });
+    withData('the single-file build (wasm embedded) gives the same output', async () => {
+      const { default: createSingle } = await import('../../web/generated/gapless-single.mjs');
+      const single = createEngine(await createSingle({}));
+      const text = readFileSync(join(data, GAPPY_TRIAL));
+      const a = engine.fill(text, { method: 'pca', strategy: 'r1' });
+      const b = single.fill(text, { method: 'pca', strategy: 'r1' });
+      expect(outputText(b)).toBe(outputText(a));
+      expect(b.report).toEqual(a.report);
+    });
 
-  withData('every method runs on a trial with real gaps', () => {
-    const text = readFileSync(join(data, GAPPY_TRIAL));
-    const markers = engine.parse(text).markers;
-    for (const options of [
-      { method: 'pca', strategy: 'r2' },
-      { method: 'pca', strategy: 'r1' },
-      { method: 'linear' },
-      { method: 'spline' },
-      { method: 'pca2013', near: markers.slice(0, 2), second: markers.slice(2, 4) },
-    ]) {
-      const r = engine.fill(text, options);
-      expect(r.report.gaps.length, JSON.stringify(options)).toBe(40);
-      expect(r.output).toBeInstanceOf(Uint8Array);
-      expect(r.output.length).toBeGreaterThan(1000);
-    }
-    expect(() => engine.fill(text, { method: 'pca2013', near: ['NOPE'] })).toThrow(/NOPE/);
+    withData('every method runs on a trial with real gaps', () => {
+      const text = readFileSync(join(data, GAPPY_TRIAL));
+      const markers = engine.parse(text).markers;
+      for (const options of [
+        { method: 'pca', strategy: 'r2' },
+        { method: 'pca', strategy: 'r1' },
+        { method: 'linear' },
+        { method: 'spline' },
+        { method: 'pca2013', near: markers.slice(0, 2), second: markers.slice(2, 4) },
+      ]) {
+        const r = engine.fill(text, options);
+        expect(r.report.gaps.length, JSON.stringify(options)).toBe(40);
+        expect(r.output).toBeInstanceOf(Uint8Array);
+        expect(r.output.length).toBeGreaterThan(1000);
+      }
+      expect(() => engine.fill(text, { method: 'pca2013', near: ['NOPE'] })).toThrow(/NOPE/);
+    });
   });
 });

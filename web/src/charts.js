@@ -1,0 +1,142 @@
+// X, Y and Z of the selected marker over time: three stacked uPlot charts
+// with a shared cursor, measured samples solid, filled samples dashed in the
+// fill colour, gaps shaded, and the viewer's current frame as a line. A click
+// or drag on a chart moves the viewer to that frame.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import { frameAtTime } from './chart-data.js';
+
+const AXES = ['X', 'Y', 'Z'];
+const MEASURED = '#6cc4ff';
+const FILLED = '#ffa229';
+const GAP = 'rgba(255, 96, 96, 0.14)';
+const NOW = 'rgba(255, 255, 255, 0.75)';
+
+export class MarkerCharts {
+  constructor(container, { onFrame } = {}) {
+    this.container = container;
+    this.onFrame = onFrame || (() => {});
+    this.plots = [];
+    this.frame = 0;
+    this.t = [];
+    this.intervals = [];
+    this.sync = uPlot.sync('gapless-marker');
+  }
+
+  clear() {
+    for (const p of this.plots) p.destroy();
+    this.plots = [];
+    this.container.replaceChildren();
+  }
+
+  // data: markerSeries().data; intervals: gapIntervals(); label: marker name.
+  setData({ data, intervals, label, units }) {
+    this.clear();
+    this.t = data[0];
+    this.intervals = intervals;
+    const width = Math.max(200, this.container.clientWidth || 600);
+    const height = Math.max(70, Math.floor(((this.container.clientHeight || 270) - 6) / 3));
+    AXES.forEach((axis, a) => {
+      const opts = {
+        width,
+        height,
+        legend: { show: false },
+        cursor: { sync: { key: this.sync.key }, drag: { x: false, y: false }, points: { show: false } },
+        scales: { x: { time: false } },
+        axes: [
+          {
+            stroke: '#9aa4b1',
+            grid: { stroke: '#2a3039' },
+            ticks: { stroke: '#2a3039' },
+            size: a === 2 ? 30 : 18,
+            values: a === 2 ? undefined : () => [],
+          },
+          {
+            stroke: '#9aa4b1',
+            grid: { stroke: '#2a3039' },
+            ticks: { stroke: '#2a3039' },
+            space: 18,
+            size: 56,
+            label: `${axis} (${units})`,
+            labelSize: 14,
+            labelFont: '11px system-ui, sans-serif',
+            font: '10px system-ui, sans-serif',
+          },
+        ],
+        series: [
+          {},
+          { label: `${axis} measured`, stroke: MEASURED, width: 1.25, points: { show: false } },
+          { label: `${axis} filled`, stroke: FILLED, width: 2, dash: [6, 3], points: { show: false } },
+        ],
+        hooks: {
+          drawClear: [(u) => this.shadeGaps(u)],
+          draw: [(u) => this.drawNow(u)],
+        },
+      };
+      const el = document.createElement('div');
+      el.className = 'chart-row';
+      this.container.appendChild(el);
+      const plot = new uPlot(opts, [data[0], data[1 + 2 * a], data[2 + 2 * a]], el);
+      this.sync.sub(plot);
+      this.attachScrub(plot);
+      this.plots.push(plot);
+    });
+  }
+
+  shadeGaps(u) {
+    const { ctx, bbox } = u;
+    ctx.save();
+    ctx.fillStyle = GAP;
+    for (const [t0, t1] of this.intervals) {
+      const x0 = u.valToPos(t0, 'x', true);
+      const x1 = u.valToPos(t1, 'x', true);
+      const left = Math.max(bbox.left, Math.min(x0, x1));
+      const right = Math.min(bbox.left + bbox.width, Math.max(x0, x1));
+      if (right > left) ctx.fillRect(left, bbox.top, Math.max(1, right - left), bbox.height);
+    }
+    ctx.restore();
+  }
+
+  drawNow(u) {
+    if (!this.t.length) return;
+    const x = Math.round(u.valToPos(this.t[this.frame] ?? 0, 'x', true));
+    const { ctx, bbox } = u;
+    ctx.save();
+    ctx.strokeStyle = NOW;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(x + 0.5, bbox.top);
+    ctx.lineTo(x + 0.5, bbox.top + bbox.height);
+    ctx.stroke();
+    ctx.restore();
+  }
+
+  // Pointer down/drag on the plot area picks the frame under the pointer.
+  attachScrub(plot) {
+    const over = plot.over;
+    const pick = (e) => {
+      const rect = over.getBoundingClientRect();
+      const time = plot.posToVal(e.clientX - rect.left, 'x');
+      this.onFrame(frameAtTime(this.t, time));
+    };
+    over.addEventListener('pointerdown', (e) => {
+      over.setPointerCapture?.(e.pointerId);
+      pick(e);
+    });
+    over.addEventListener('pointermove', (e) => {
+      if (e.buttons & 1) pick(e);
+    });
+  }
+
+  // From the viewer: redraw the "now" line (cheap: no data change).
+  setFrame(frame) {
+    this.frame = frame;
+    for (const p of this.plots) p.redraw(false, false);
+  }
+
+  resize() {
+    const width = Math.max(200, this.container.clientWidth || 600);
+    const height = Math.max(70, Math.floor(((this.container.clientHeight || 270) - 6) / 3));
+    for (const p of this.plots) p.setSize({ width, height });
+  }
+}

@@ -1,0 +1,66 @@
+// What kind of file the user dropped, from its first bytes (content first,
+// the name only as a hint). The core's reader decides what it can parse; this
+// only names the problem when it cannot ("a PNG image", "a C3D file", ...).
+
+const SIGNATURES = [
+  { kind: 'png', label: 'a PNG image', test: (b) => b[0] === 0x89 && b[1] === 0x50 && b[2] === 0x4e && b[3] === 0x47 },
+  { kind: 'jpeg', label: 'a JPEG image', test: (b) => b[0] === 0xff && b[1] === 0xd8 && b[2] === 0xff },
+  {
+    kind: 'pdf',
+    label: 'a PDF document',
+    test: (b) => b[0] === 0x25 && b[1] === 0x50 && b[2] === 0x44 && b[3] === 0x46,
+  },
+  {
+    kind: 'zip',
+    label: 'a ZIP archive (or an Office document)',
+    test: (b) => b[0] === 0x50 && b[1] === 0x4b && b[2] === 0x03 && b[3] === 0x04,
+  },
+  { kind: 'gzip', label: 'a gzip archive', test: (b) => b[0] === 0x1f && b[1] === 0x8b },
+  { kind: 'mat', label: 'a MATLAB .mat file', test: (b) => ascii(b, 0, 6) === 'MATLAB' },
+  // C3D: first byte = parameter block number, second byte 0x50.
+  { kind: 'c3d', label: 'a C3D file', test: (b) => b.length >= 512 && b[1] === 0x50 && b[0] >= 1 && b[0] <= 127 },
+];
+
+function ascii(bytes, start, length) {
+  let s = '';
+  for (let i = start; i < Math.min(bytes.length, start + length); i++) s += String.fromCharCode(bytes[i]);
+  return s;
+}
+
+export function extensionOf(name) {
+  const m = /\.([A-Za-z0-9]+)$/.exec(String(name || ''));
+  return m ? m[1].toLowerCase() : '';
+}
+
+// {kind, label, text}: kind is 'trc', 'csv', 'c3d', 'png', ..., 'text' or
+// 'binary'; text says whether the content looks like text.
+export function detectFileType(bytes, name = '') {
+  const b = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
+  if (b.length === 0) return { kind: 'empty', label: 'an empty file', text: false };
+  for (const sig of SIGNATURES) {
+    if (sig.test(b)) return { kind: sig.kind, label: sig.label, text: false };
+  }
+  const head = b.subarray(0, Math.min(b.length, 4096));
+  let controls = 0;
+  for (const c of head) {
+    if (c === 0) return { kind: 'binary', label: 'a binary file', text: false };
+    if (c < 9 || (c > 13 && c < 32)) controls++;
+  }
+  if (controls > head.length * 0.05) return { kind: 'binary', label: 'a binary file', text: false };
+  const start = new TextDecoder().decode(head).replace(/^\uFEFF/, '');
+  if (/^PathFileType\b/i.test(start)) return { kind: 'trc', label: 'a TRC file', text: true };
+  const ext = extensionOf(name);
+  const firstLine = start.split(/\r?\n/, 1)[0];
+  if (ext === 'trc') return { kind: 'trc', label: 'a TRC file', text: true };
+  if (ext === 'csv' || /^(Trajectories|Points)\b/.test(firstLine) || /[,;]/.test(firstLine)) {
+    return { kind: 'csv', label: 'a CSV file', text: true };
+  }
+  return { kind: 'text', label: 'a text file', text: true };
+}
+
+// The sentence shown when a file cannot be read: the file, what it looks
+// like when that helps, and the reader's own message.
+export function describeReadError(name, type, message) {
+  const looks = type && !['trc', 'csv', 'text'].includes(type.kind) ? ` It looks like ${type.label}.` : '';
+  return `Cannot read "${name}": ${message}${/[.!?]$/.test(message) ? '' : '.'}${looks}`;
+}

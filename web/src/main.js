@@ -1,0 +1,540 @@
+// The page: wires the worker client, viewer, charts, gap overview and the
+// controls together. All parsing and filling happens in the worker.
+import './styles.css';
+import { GaplessClient, CancelledError } from './protocol.js';
+import { createWorker } from './worker-factory.js';
+import { Viewer } from './viewer.js';
+import { MarkerCharts } from './charts.js';
+import { GapOverview } from './gap-overview.js';
+import { allSampleKinds, gapIntervals, markerSeries, timeAxis } from './chart-data.js';
+import { detectFileType, describeReadError } from './filetype.js';
+import { buildReport, downloadBlob, filledName, gapRows, installDropTarget, reportName } from './io.js';
+import { METHOD_CHOICES, buildFillOptions, parameterGroups, suggestNeighbours } from './options.js';
+import { EXAMPLES } from './examples.js';
+
+const $ = (id) => document.getElementById(id);
+const MIME = { trc: 'text/plain', csv: 'text/csv', tsv: 'text/tab-separated-values', c3d: 'application/octet-stream' };
+const ui = {
+  fileInput: $('file-input'),
+  example: $('example-button'),
+  status: $('status'),
+  error: $('error'),
+  summary: $('summary'),
+  method: $('method-select'),
+  fill: $('fill-button'),
+  cancel: $('cancel-button'),
+  progress: $('progress'),
+  download: $('download-button'),
+  report: $('report-button'),
+  overview: $('gap-overview'),
+  canvas: $('viewer'),
+  viewerMessage: $('viewer-message'),
+  markerLabel: $('marker-label'),
+  play: $('play-button'),
+  scrubber: $('scrubber'),
+  frameLabel: $('frame-label'),
+  speed: $('speed'),
+  upAxis: $('up-axis'),
+  chart: $('chart'),
+  table: $('gap-table'),
+  near: $('p-near'),
+  second: $('p-second'),
+  suggest: $('suggest-button'),
+  dropOverlay: $('drop-overlay'),
+};
+
+const state = {
+  file: null, // {name, bytes, type}
+  trial: null, // parse reply's trial (original xyz, NaN = missing)
+  skeleton: null,
+  filled: null, // fill reply
+  kinds: null,
+  t: null,
+  selected: -1,
+  frame: 0,
+  playing: false,
+  workerHasFile: false,
+  busy: false,
+};
+
+const client = new GaplessClient(createWorker);
+let viewer = null;
+try {
+  viewer = new Viewer(ui.canvas);
+} catch (e) {
+  ui.viewerMessage.hidden = false;
+  ui.viewerMessage.textContent = `3D view unavailable (WebGL could not start: ${e.message}). Filling still works.`;
+}
+const charts = new MarkerCharts(ui.chart, { onFrame: (f) => setFrame(f) });
+const overview = new GapOverview(ui.overview, { onSelect: (m) => selectMarker(m) });
+
+// ---------- status / errors
+
+function setStatus(text, fillMs) {
+  ui.status.textContent = text;
+  if (fillMs === undefined) ui.status.removeAttribute('data-fill-ms');
+  else ui.status.dataset.fillMs = String(Math.round(fillMs * 10) / 10);
+}
+
+function showError(message) {
+  ui.error.textContent = message;
+  ui.error.hidden = false;
+}
+
+function clearError() {
+  ui.error.hidden = true;
+  ui.error.textContent = '';
+}
+
+// ---------- method selector
+
+for (const choice of METHOD_CHOICES) {
+  const opt = document.createElement('option');
+  opt.value = choice.value;
+  opt.textContent = choice.label;
+  ui.method.appendChild(opt);
+}
+ui.method.value = 'pca-r2';
+
+function showParameterGroups() {
+  const groups = parameterGroups(ui.method.value);
+  if (ui.method.value === 'auto') groups.push('none');
+  for (const el of document.querySelectorAll('.params')) el.hidden = !groups.includes(el.dataset.group);
+  // pca2013 needs its neighbours picked: show them.
+  if (groups.includes('pca2013')) $('params-box').open = true;
+}
+ui.method.addEventListener('change', showParameterGroups);
+showParameterGroups();
+
+function selectedNames(select) {
+  return Array.from(select.selectedOptions, (o) => o.value);
+}
+
+function currentOptions() {
+  return buildFillOptions(ui.method.value, {
+    sigmaMm: $('p-sigma').value,
+    gappedWeight: $('p-gapped-weight').value,
+    minCumSv: $('p-min-cum-sv').value,
+    basis: $('p-basis').value,
+    distalThreshold: $('p-distal').value,
+    near: selectedNames(ui.near),
+    second: selectedNames(ui.second),
+    nearWeight: $('p-near-weight').value,
+    secondWeight: $('p-second-weight').value,
+    numPcs: $('p-num-pcs').value,
+    validate: $('p-validate').checked,
+  });
+}
+
+function fillNeighbourPickers(markers) {
+  for (const select of [ui.near, ui.second]) {
+    select.replaceChildren(
+      ...markers.map((name) => {
+        const o = document.createElement('option');
+        o.value = name;
+        o.textContent = name;
+        return o;
+      }),
+    );
+  }
+}
+
+ui.suggest.addEventListener('click', () => {
+  const t = state.trial;
+  if (!t || state.selected < 0) return;
+  const { near, second } = suggestNeighbours(t.xyz, t.markers.length, t.numFrames, state.selected);
+  for (const o of ui.near.options) o.selected = near.includes(t.markers.indexOf(o.value));
+  for (const o of ui.second.options) o.selected = second.includes(t.markers.indexOf(o.value));
+});
+
+// ---------- opening a file
+
+async function readFile(file) {
+  return new Uint8Array(await file.arrayBuffer());
+}
+
+async function openFile(name, bytes) {
+  clearError();
+  stop();
+  // A fill still running belongs to the old file: stop it first.
+  if (state.busy) client.cancel();
+  const type = detectFileType(bytes, name);
+  setStatus(`Reading ${name}…`);
+  ui.fill.disabled = true;
+  try {
+    const reply = await client.open(name, bytes);
+    state.file = { name, bytes, type };
+    state.workerHasFile = true;
+    showTrial(reply);
+  } catch (e) {
+    if (e instanceof CancelledError) return;
+    state.workerHasFile = false;
+    showError(describeReadError(name, type, e.message));
+    setStatus(state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`);
+    ui.fill.disabled = !state.trial;
+  }
+}
+
+function showTrial(reply) {
+  const trial = reply.trial;
+  state.trial = trial;
+  state.skeleton = reply.skeleton;
+  state.filled = null;
+  state.frame = 0;
+  state.t = timeAxis(trial.numFrames, trial.rate, trial.times);
+  state.kinds = allSampleKinds(trial.xyz, null, trial.markers.length, trial.numFrames);
+  renderSummary();
+  fillNeighbourPickers(trial.markers);
+  overview.setTrial(trial.markers, trial.numFrames, trial.gaps);
+  renderGapTable(null);
+  ui.upAxis.value = reply.upAxis;
+  if (viewer) {
+    viewer.setTrial({
+      markers: trial.markers,
+      xyz: trial.xyz,
+      kinds: state.kinds,
+      numFrames: trial.numFrames,
+      edges: reply.skeleton.edges,
+      units: trial.units,
+      upAxis: reply.upAxis,
+    });
+  }
+  ui.scrubber.max = String(Math.max(0, trial.numFrames - 1));
+  ui.scrubber.disabled = ui.play.disabled = trial.numFrames < 2;
+  ui.fill.disabled = false;
+  ui.download.disabled = ui.report.disabled = true;
+  ui.progress.value = 0;
+  // Select the marker with the most missing frames that still has some
+  // data (a never-seen marker has nothing to show).
+  let best = 0;
+  let bestMissing = -1;
+  const missing = new Map();
+  for (const g of trial.gaps) missing.set(g.marker, (missing.get(g.marker) || 0) + g.length);
+  for (const [m, n] of missing) if (n < trial.numFrames && n > bestMissing) ((best = m), (bestMissing = n));
+  selectMarker(trial.markers.length ? best : -1);
+  setFrame(0);
+  const gapCount = trial.gaps.length;
+  const gapped = missing.size;
+  setStatus(
+    gapCount
+      ? `Opened ${state.file.name}: ${gapCount} gap${gapCount === 1 ? '' : 's'} in ${gapped} marker${gapped === 1 ? '' : 's'}. Choose a method and fill.`
+      : `Opened ${state.file.name}: no gaps.`,
+  );
+  if (trial.warnings.length) console.info('reader notes:', trial.warnings);
+}
+
+function renderSummary() {
+  const t = state.trial;
+  const duration = t.rate > 0 ? `${(t.numFrames / t.rate).toFixed(2)} s` : 'unknown (no rate)';
+  const rows = [
+    ['File', state.file.name],
+    ['Format', t.format.toUpperCase()],
+    ['Markers', String(t.markers.length)],
+    ['Frames', String(t.numFrames)],
+    ['Rate', t.rate > 0 ? `${t.rate} Hz` : 'not given'],
+    ['Duration', duration],
+    ['Units', t.units || '—'],
+    ['Missing', `${(100 * t.missingFraction).toFixed(2)} %`],
+    ['Gaps', String(t.gaps.length)],
+    ['Segments', `${state.skeleton.edges.length} (${state.skeleton.source})`],
+  ];
+  ui.summary.replaceChildren(
+    ...rows.flatMap(([k, v]) => {
+      const dt = document.createElement('dt');
+      dt.textContent = k;
+      const dd = document.createElement('dd');
+      dd.textContent = v;
+      if (k === 'File' || k === 'Segments') {
+        dd.title = v;
+        dd.className = 'wide';
+      }
+      return [dt, dd];
+    }),
+  );
+}
+
+// ---------- selection, frames, playback
+
+function selectMarker(marker) {
+  state.selected = marker;
+  overview.setSelected(marker);
+  viewer?.setSelected(marker);
+  ui.markerLabel.textContent = marker >= 0 ? `selected: ${state.trial.markers[marker]}` : '';
+  renderCharts();
+}
+
+function renderCharts() {
+  const t = state.trial;
+  if (!t || state.selected < 0) {
+    charts.clear();
+    return;
+  }
+  const { data } = markerSeries(t.xyz, state.filled?.xyz, t.markers.length, t.numFrames, state.selected, state.t);
+  charts.setData({
+    data,
+    intervals: gapIntervals(t.gaps, state.selected, state.t),
+    label: t.markers[state.selected],
+    units: t.units,
+  });
+  charts.setFrame(state.frame);
+}
+
+function setFrame(frame) {
+  const t = state.trial;
+  if (!t) return;
+  state.frame = Math.max(0, Math.min(t.numFrames - 1, Math.round(frame)));
+  viewer?.setFrame(state.frame);
+  charts.setFrame(state.frame);
+  ui.scrubber.value = String(state.frame);
+  const time = state.t[state.frame];
+  ui.frameLabel.textContent = `frame ${t.frameNumbers[state.frame] ?? state.frame + 1} · ${time.toFixed(3)} s`;
+}
+
+let playStart = 0;
+let playFrom = 0;
+function tick(now) {
+  if (!state.playing) return;
+  const t = state.trial;
+  const rate = t.rate > 0 ? t.rate : 100;
+  const speed = parseFloat(ui.speed.value) || 1;
+  const advanced = ((now - playStart) / 1000) * rate * speed;
+  setFrame((playFrom + Math.floor(advanced)) % t.numFrames);
+  requestAnimationFrame(tick);
+}
+
+function play() {
+  if (!state.trial || state.trial.numFrames < 2) return;
+  state.playing = true;
+  ui.play.textContent = '❚❚';
+  ui.play.setAttribute('aria-label', 'Pause (space)');
+  playStart = performance.now();
+  playFrom = state.frame;
+  requestAnimationFrame(tick);
+}
+
+function stop() {
+  state.playing = false;
+  ui.play.textContent = '▶';
+  ui.play.setAttribute('aria-label', 'Play (space)');
+}
+
+const togglePlay = () => (state.playing ? stop() : play());
+ui.play.addEventListener('click', togglePlay);
+ui.speed.addEventListener('change', () => {
+  if (state.playing) play();
+});
+ui.scrubber.addEventListener('input', () => {
+  if (state.playing) stop();
+  setFrame(parseInt(ui.scrubber.value, 10));
+});
+ui.upAxis.addEventListener('change', () => viewer?.setUpAxis(ui.upAxis.value));
+
+document.addEventListener('keydown', (e) => {
+  if (!state.trial || e.altKey || e.ctrlKey || e.metaKey) return;
+  const el = e.target;
+  const tag = el && el.tagName;
+  const typing = tag === 'INPUT' && el.type !== 'range' && el.type !== 'file' && el.type !== 'button';
+  if (typing || tag === 'SELECT' || tag === 'TEXTAREA') return;
+  if (e.key === ' ') {
+    e.preventDefault();
+    togglePlay();
+  } else if (e.key === 'ArrowRight' || e.key === 'ArrowLeft') {
+    if (el === ui.scrubber) return; // the range input steps itself
+    e.preventDefault();
+    stop();
+    const step = (e.shiftKey ? 10 : 1) * (e.key === 'ArrowRight' ? 1 : -1);
+    setFrame(state.frame + step);
+  } else if (e.key === 'Home' && el !== ui.scrubber) {
+    setFrame(0);
+  } else if (e.key === 'End' && el !== ui.scrubber) {
+    setFrame(state.trial.numFrames - 1);
+  }
+});
+
+// ---------- fill / cancel
+
+async function fill() {
+  if (!state.trial || state.busy) return;
+  clearError();
+  state.busy = true;
+  ui.fill.disabled = true;
+  ui.cancel.disabled = false;
+  ui.progress.value = 0;
+  ui.progress.removeAttribute('value'); // indeterminate until the first marker
+  setStatus('Filling…');
+  const options = currentOptions();
+  try {
+    if (!state.workerHasFile) {
+      await client.open(state.file.name, state.file.bytes);
+      state.workerHasFile = true;
+    }
+    const reply = await client.fill(options, ({ done, total, marker }) => {
+      ui.progress.max = Math.max(1, total);
+      ui.progress.value = done;
+      setStatus(`Filling… ${done}/${total} markers (${marker})`);
+    });
+    showFilled(reply, options);
+  } catch (e) {
+    if (e instanceof CancelledError) {
+      state.workerHasFile = false; // a fresh worker: it will be sent the file again
+      ui.progress.value = 0;
+      setStatus('Fill cancelled.');
+    } else {
+      ui.progress.value = 0;
+      showError(`Fill failed: ${e.message}`);
+      setStatus('Fill failed.');
+    }
+  } finally {
+    state.busy = false;
+    ui.fill.disabled = !state.trial;
+    ui.cancel.disabled = true;
+  }
+}
+
+function showFilled(reply, options) {
+  const t = state.trial;
+  state.filled = { ...reply, options };
+  state.kinds = allSampleKinds(t.xyz, reply.xyz, t.markers.length, t.numFrames);
+  viewer?.updateData(reply.xyz, state.kinds);
+  overview.setStatus(reply.report.gaps);
+  renderGapTable(reply.report);
+  renderCharts();
+  ui.progress.max = 1;
+  ui.progress.value = 1;
+  ui.download.disabled = ui.report.disabled = false;
+  const { filledCount, unfilledCount } = reply.report;
+  const total = filledCount + unfilledCount;
+  const took = `Fill took ${Math.round(reply.fillMs)} ms: `;
+  const text =
+    total === 0
+      ? 'No gaps: nothing filled'
+      : unfilledCount
+        ? `${took}${unfilledCount} of ${total} gaps not filled, ${filledCount} filled`
+        : `${took}${filledCount} of ${total} gaps filled`;
+  setStatus(text, reply.fillMs);
+}
+
+function renderGapTable(report) {
+  const tbody = ui.table.tBodies[0];
+  if (!report) {
+    tbody.replaceChildren();
+    ui.table.dataset.rows = '0';
+    return;
+  }
+  const rows = gapRows(state.trial, report);
+  tbody.replaceChildren(
+    ...rows.map((r, i) => {
+      const tr = document.createElement('tr');
+      tr.className = r.filled ? 'ok' : 'bad';
+      tr.tabIndex = 0;
+      tr.dataset.marker = String(r.markerIndex);
+      tr.dataset.start = String(report.gaps[i].start);
+      const err = r.expectedError == null ? '—' : `${r.expectedError.toFixed(2)} ${state.trial.units}`;
+      const cells = [r.marker, r.firstFrame, r.lastFrame, r.frames, r.seconds ?? '—', r.method, r.status, err];
+      cells.forEach((v, k) => {
+        const td = document.createElement('td');
+        td.textContent = String(v);
+        if (k === 6) td.className = 'status';
+        tr.appendChild(td);
+      });
+      return tr;
+    }),
+  );
+  ui.table.dataset.rows = String(rows.length);
+}
+
+ui.table.addEventListener('click', (e) => {
+  const tr = e.target.closest('tr[data-marker]');
+  if (!tr) return;
+  selectMarker(Number(tr.dataset.marker));
+  setFrame(Number(tr.dataset.start));
+});
+
+ui.fill.addEventListener('click', fill);
+ui.cancel.addEventListener('click', () => {
+  ui.cancel.disabled = true;
+  client.cancel();
+});
+
+// ---------- downloads
+
+ui.download.addEventListener('click', () => {
+  if (!state.filled) return;
+  const name = filledName(state.file.name, state.filled.extension);
+  const type = MIME[state.filled.extension] || 'application/octet-stream';
+  downloadBlob(state.filled.outputBytes, name, type);
+});
+
+ui.report.addEventListener('click', () => {
+  if (!state.filled) return;
+  const report = buildReport({
+    fileName: state.file.name,
+    outputName: filledName(state.file.name, state.filled.extension),
+    trial: state.trial,
+    result: state.filled,
+    options: state.filled.options,
+    fillMs: state.filled.fillMs,
+  });
+  downloadBlob(JSON.stringify(report, null, 2), reportName(state.file.name), 'application/json');
+});
+
+// ---------- file input, drop, example
+
+ui.fileInput.addEventListener('change', async () => {
+  const file = ui.fileInput.files[0];
+  if (!file) return;
+  await openFile(file.name, await readFile(file));
+  ui.fileInput.value = '';
+});
+
+installDropTarget(
+  document,
+  async (file) => openFile(file.name, await readFile(file)),
+  (on) => (ui.dropOverlay.hidden = !on),
+);
+
+if (EXAMPLES.length) {
+  const example = EXAMPLES[0];
+  ui.example.hidden = false;
+  ui.example.title = example.description;
+  ui.example.addEventListener('click', async () => {
+    clearError();
+    setStatus(`Loading the example (${example.name})…`);
+    try {
+      const res = await fetch(example.url);
+      if (!res.ok) throw new Error(`HTTP ${res.status}`);
+      await openFile(example.name, new Uint8Array(await res.arrayBuffer()));
+    } catch (e) {
+      showError(`Could not load the example: ${e.message}`);
+      setStatus('Example unavailable.');
+    }
+  });
+}
+
+window.addEventListener('resize', () => charts.resize());
+
+client.ready.then(
+  () => {
+    if (!state.trial) setStatus('Ready. Open a trial (TRC, C3D, CSV or TSV) to begin.');
+  },
+  (e) => {
+    if (e instanceof CancelledError) return;
+    showError(`The fill engine could not start: ${e.message}`);
+  },
+);
+
+// Offline after one visit (dist/ over http(s) only; not the file:// page).
+if (import.meta.env.MODE !== 'single' && 'serviceWorker' in navigator && /^https?:$/.test(location.protocol)) {
+  navigator.serviceWorker.register('./sw.js').catch((e) => console.warn('service worker not registered', e));
+}
+
+// For automation and debugging (read-only view of the state).
+window.gapless = {
+  state,
+  get viewer() {
+    return viewer;
+  },
+  get client() {
+    return client;
+  },
+};
