@@ -150,6 +150,7 @@ std::vector<MethodRow> paper_methods() {
           {"spline", options_for(Method::Spline)},
           {"pca2013 (tables' neighbours, 40 PCs)", options_for(Method::Pca2013), true},
           {"pca (R2)", options_for(Method::Pca)},
+          {"local", options_for(Method::Local)},
           {"auto", options_for(Method::Auto)}};
 }
 
@@ -200,12 +201,12 @@ void paper_protocol(const Trial& t) {
   }
 
   std::printf("\nPer marker, mean / max Euclidean error (mm):\n\n| marker |");
-  const int shown[] = {2, 3, 4};  // pca2013, pca, auto
-  const char* short_name[] = {"", "", "pca2013", "pca", "auto"};
+  const int shown[] = {2, 3, 4, 5};  // pca2013, pca, local, auto
+  const char* short_name[] = {"", "", "pca2013", "pca", "local", "auto"};
   for (int keep : paper::kKeepFrames)
     for (int m : shown) std::printf(" %d: %s |", keep, short_name[m]);
   std::printf("\n|---|");
-  for (int k = 0; k < nk * 3; ++k) std::printf("---|");
+  for (int k = 0; k < nk * 4; ++k) std::printf("---|");
   std::printf("\n");
   for (size_t r = 0; r < rows.size(); ++r) {
     std::printf("| %s |", rows[r].marker.c_str());
@@ -220,7 +221,7 @@ void paper_protocol(const Trial& t) {
   std::map<std::string, int> chosen;
   for (int k = 0; k < nk; ++k)
     for (size_t r = 0; r < rows.size(); ++r)
-      for (const GapResult& g : at(4, k, r).report.gaps) ++chosen[method_name(g.method)];
+      for (const GapResult& g : at(5, k, r).report.gaps) ++chosen[method_name(g.method)];
   std::string line;
   for (const auto& [name, count] : chosen)
     line += (line.empty() ? "" : ", ") + name + " " + std::to_string(count);
@@ -555,6 +556,7 @@ void multigap() {
       {"pca (R1)", options_for(Method::Pca, Strategy::R1), false},
       {"rigid", options_for(Method::Rigid)},
       {"pattern", options_for(Method::Pattern)},
+      {"local", options_for(Method::Local)},
       {"auto", options_for(Method::Auto)}};
   const int nm = static_cast<int>(methods.size());
   constexpr int kSeeds = 5;
@@ -717,6 +719,9 @@ int main(int argc, char** argv) {
   };
   paper_protocol(*balance);
   lap("paper protocol");
+  // GAPLESS_BENCH_ONLY=paper stops here (for quick iterations on the method).
+  const char* only = std::getenv("GAPLESS_BENCH_ONLY");
+  if (only && std::string(only) == "paper") return 0;
   std::printf("## 2. Figures 4, 6, 7 of Federolf (2013) on the balance trial\n\n");
   figure4(*balance, out_dir);
   lap("figure 4");

@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+
+#include "pca_fill.h"
 
 namespace gapless {
 namespace {
@@ -36,17 +39,46 @@ std::vector<int> ranked(const DonorStats& s, int g, bool ascending) {
   return order;
 }
 
-// An orthonormal frame on three donor positions; false when they are collinear.
-bool frame(const Vec3& a, const Vec3& b, const Vec3& c, Eigen::Matrix3d* r) {
+// An orthonormal frame on three donor positions; false when they are
+// collinear (the sine of the angle at `a` at most `min_sine`).
+bool frame(const Vec3& a, const Vec3& b, const Vec3& c, Eigen::Matrix3d* r,
+           double min_sine = 1e-6) {
   const Vec3 u = b - a, v = c - a;
   const Vec3 n = u.cross(v);
-  if (u.norm() <= 0 || n.norm() <= 1e-6 * u.norm() * v.norm()) return false;
+  if (u.norm() <= 0 || n.norm() <= min_sine * u.norm() * v.norm()) return false;
   const Vec3 e1 = u.normalized(), e3 = n.normalized();
   r->col(0) = e1;
   r->col(1) = e3.cross(e1);
   r->col(2) = e3;
   return true;
 }
+
+// The three donors of a segment frame for gap `gap`: best-ranked by distance
+// SD (at most `max_sd`), allowed, measured over [first, last] and not
+// collinear at `first`. Empty when there are not three.
+std::vector<int> segment_donors(const Trial& t, const DonorStats& s, int g, int first, int last,
+                                const std::vector<char>* allowed, double max_sd,
+                                double min_sine) {
+  std::vector<int> donors;
+  const double* sd = s.dist_sd.data() + static_cast<size_t>(s.row_of[g]) * s.markers;
+  for (int m : ranked(s, g, /*ascending=*/true)) {
+    if (sd[m] > max_sd) break;  // ranked: the rest vary even more
+    if (allowed && !(*allowed)[m]) continue;
+    if (!present_over(t, m, first, last)) continue;
+    donors.push_back(m);
+    if (donors.size() < 3) continue;
+    Eigen::Matrix3d r;
+    if (frame(pos(t, first, donors[0]), pos(t, first, donors[1]), pos(t, first, donors[2]), &r,
+              min_sine))
+      return donors;
+    donors.pop_back();  // collinear with the first two: try the next one
+  }
+  return {};
+}
+
+// Local frames need a well-shaped triangle: the angle at the first donor
+// between 6 and 174 degrees.
+constexpr double kLocalMinSine = 0.1;
 
 }  // namespace
 
@@ -99,19 +131,8 @@ std::string fill_rigid(const Trial& t, Trial& dst, const Gap& gap, const DonorSt
   const int g = gap.marker;
   const int before = gap.at_start ? -1 : gap.start - 1, after = gap.at_end ? -1 : gap.end + 1;
   const int first = before >= 0 ? before : gap.start, last = after >= 0 ? after : gap.end;
-  std::vector<int> donors;
-  const double* sd = s.dist_sd.data() + static_cast<size_t>(s.row_of[g]) * s.markers;
-  for (int m : ranked(s, g, /*ascending=*/true)) {
-    if (sd[m] > s.max_rigid_sd) break;  // ranked: the rest vary even more
-    if (allowed && !(*allowed)[m]) continue;
-    if (!present_over(t, m, first, last)) continue;
-    donors.push_back(m);
-    if (donors.size() < 3) continue;
-    Eigen::Matrix3d r;
-    if (frame(pos(t, first, donors[0]), pos(t, first, donors[1]), pos(t, first, donors[2]), &r))
-      break;
-    donors.pop_back();  // collinear with the first two: try the next one
-  }
+  const std::vector<int> donors =
+      segment_donors(t, s, g, first, last, allowed, s.max_rigid_sd, 1e-6);
   if (donors.size() < 3)
     return "fewer than 3 markers rigid with it (distance SD <= 10 mm) are measured throughout "
            "the gap";
@@ -169,6 +190,100 @@ std::string fill_pattern(const Trial& t, Trial& dst, const Gap& gap, const Donor
     for (int a = 0; a < 3; ++a) dst.at(f, g, a) = p[a];
   }
   return "";
+}
+
+std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vector<Gap>& gaps,
+                                    const FillOptions& opt, const DonorStats& s,
+                                    const std::vector<const std::vector<char>*>& allowed) {
+  std::vector<std::string> out(gaps.size());
+  const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
+  // Gaps grouped by (marker, donors): each group is one PCA in one frame.
+  std::map<std::vector<int>, std::vector<size_t>> groups;
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    const Gap& gap = gaps[i];
+    if (gap.at_start && gap.at_end) {
+      out[i] = "marker never measured in this trial";
+      continue;
+    }
+    const int first = gap.at_start ? gap.start : gap.start - 1;
+    const int last = gap.at_end ? gap.end : gap.end + 1;
+    std::vector<int> key = segment_donors(t, s, gap.marker, first, last,
+                                          i < allowed.size() ? allowed[i] : nullptr,
+                                          std::numeric_limits<double>::infinity(), kLocalMinSine);
+    if (key.empty()) {
+      out[i] = "fewer than 3 markers (not collinear) are measured throughout the gap to carry a "
+               "segment frame";
+      continue;
+    }
+    key.push_back(gap.marker);
+    groups[key].push_back(i);
+  }
+  FillOptions o = opt;
+  o.method = Method::Pca;
+  o.strategy = Strategy::R2;
+  // Written after every group is done: `dst` may be `t`, and no group may
+  // train on another's fill.
+  std::vector<std::pair<size_t, Vec3>> writes;  // (index into xyz / 3, position)
+  for (const auto& [key, members] : groups) {
+    const int g = key[3];
+    // The trial in this segment's frame, over the frames where the segment
+    // is measured and not degenerate (row r of `local` is frame rows[r]).
+    std::vector<int> rows;
+    std::vector<Eigen::Matrix3d> rot;
+    std::vector<Vec3> origin;
+    std::vector<int> row_of(frames, -1);
+    for (int f = 0; f < frames; ++f) {
+      if (t.missing(f, key[0]) || t.missing(f, key[1]) || t.missing(f, key[2])) continue;
+      Eigen::Matrix3d r;
+      const Vec3 o = pos(t, f, key[0]);
+      if (!frame(o, pos(t, f, key[1]), pos(t, f, key[2]), &r)) continue;
+      row_of[f] = static_cast<int>(rows.size());
+      rows.push_back(f);
+      rot.push_back(r);
+      origin.push_back(o);
+    }
+    Trial local;
+    local.markers = t.markers;
+    local.units = t.units;
+    local.rate = t.rate;
+    local.frame_numbers.resize(rows.size());
+    local.times.resize(rows.size());
+    local.xyz.assign(rows.size() * markers * 3, kNaN);
+    for (size_t r = 0; r < rows.size(); ++r)
+      for (int m = 0; m < markers; ++m) {
+        if (t.missing(rows[r], m)) continue;
+        const Vec3 l = rot[r].transpose() * (pos(t, rows[r], m) - origin[r]);
+        for (int a = 0; a < 3; ++a) local.at(static_cast<int>(r), m, a) = l[a];
+      }
+    FillReport report;
+    const std::vector<Gap> local_gaps = find_gaps(local);
+    Result<int> ok = pca_fill(local, o, local_gaps, report, nullptr, g);
+    std::string why = ok ? "" : ok.error();
+    if (why.empty())
+      for (const GapResult& r : report.gaps)
+        if (!r.filled) {
+          why = r.reason.substr(std::string("not filled: ").size());
+          break;
+        }
+    for (size_t i : members) {
+      const Gap& gap = gaps[i];
+      bool filled = true;
+      for (int f = gap.start; f <= gap.end && filled; ++f)
+        filled = row_of[f] >= 0 && !local.missing(row_of[f], g);
+      if (!filled) {
+        out[i] = "local PCA: " + (why.empty() ? std::string("the segment frame is degenerate") : why);
+        continue;
+      }
+      for (int f = gap.start; f <= gap.end; ++f) {
+        const int r = row_of[f];
+        const Vec3 l(local.at(r, g, 0), local.at(r, g, 1), local.at(r, g, 2));
+        writes.push_back({static_cast<size_t>(f) * markers + g, origin[r] + rot[r] * l});
+      }
+    }
+  }
+  for (const auto& [k, p] : writes)
+    for (int a = 0; a < 3; ++a) dst.xyz[k * 3 + a] = p[a];
+  return out;
 }
 
 }  // namespace gapless

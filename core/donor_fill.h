@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fill.h"
 #include "gaps.h"
 #include "trial.h"
 
@@ -37,5 +38,17 @@ std::string fill_rigid(const Trial& src, Trial& dst, const Gap& gap, const Donor
                        const std::vector<char>* allowed = nullptr);
 std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const DonorStats& stats,
                          const std::vector<char>* allowed = nullptr);
+
+// local: PCA (R2) in a per-frame segment frame. The three markers whose
+// distances to the gapped marker vary least (measured throughout the gap, not
+// collinear) define a coordinate system in every frame; all markers are
+// expressed in it, the gapped marker is reconstructed there by the pca
+// method, and mapped back. Rigid motion of the segment is thus removed
+// before the PCA sees the data. Gaps (of any markers) that get the same
+// segment share one PCA. `allowed[i]` (optional, may be null) restricts the
+// donors of gaps[i]. Returns, per gap, "" or the reason it was not filled.
+std::vector<std::string> fill_local(const Trial& src, Trial& dst, const std::vector<Gap>& gaps,
+                                    const FillOptions& options, const DonorStats& stats,
+                                    const std::vector<const std::vector<char>*>& allowed = {});
 
 }  // namespace gapless

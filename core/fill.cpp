@@ -27,6 +27,7 @@ const char* method_name(Method method) {
     case Method::Spline: return "spline";
     case Method::Rigid: return "rigid";
     case Method::Pattern: return "pattern";
+    case Method::Local: return "local";
     case Method::Auto: return "auto";
   }
   return "?";
@@ -34,7 +35,7 @@ const char* method_name(Method method) {
 
 bool parse_method(const std::string& text, Method* method) {
   for (Method m : {Method::Pca, Method::Pca2013, Method::Linear, Method::Spline, Method::Rigid,
-                   Method::Pattern, Method::Auto})
+                   Method::Pattern, Method::Local, Method::Auto})
     if (text == method_name(m)) {
       *method = m;
       return true;
@@ -185,6 +186,9 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   // The PCA fills every gap of a marker at once: run it once, use it per gap.
   Trial pca = light_copy(trial);
   std::vector<std::string> pca_reason = apply_method(Method::Pca, pca, pca, gaps, opt, stats);
+  // So does local (one PCA per marker and segment).
+  Trial local = light_copy(trial);
+  std::vector<std::string> local_reason = apply_method(Method::Local, original, local, gaps, opt, stats);
   FillReport report;
   for (size_t i = 0; i < gaps.size(); ++i) {
     const Gap& gap = gaps[i];
@@ -192,11 +196,12 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     Method used = Method::Auto;
     for (Method m : preference(scores[i], gap)) {
       std::string why;
-      if (m == Method::Pca) {
-        why = pca_reason[i];
+      if (m == Method::Pca || m == Method::Local) {
+        const Trial& from = m == Method::Pca ? pca : local;
+        why = (m == Method::Pca ? pca_reason : local_reason)[i];
         if (why.empty())
           for (int f = gap.start; f <= gap.end; ++f)
-            for (int a = 0; a < 3; ++a) trial.at(f, gap.marker, a) = pca.at(f, gap.marker, a);
+            for (int a = 0; a < 3; ++a) trial.at(f, gap.marker, a) = from.at(f, gap.marker, a);
       } else {
         why = apply_method(m, original, trial, {gap}, opt, stats)[0];
       }
@@ -231,7 +236,7 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   const std::vector<Range> ranges = measured_ranges(trial);
   const Method method = options.method;
   const bool needs_stats = method == Method::Rigid || method == Method::Pattern ||
-                           method == Method::Auto;
+                           method == Method::Local || method == Method::Auto;
   std::vector<int> gapped;
   for (const Gap& g : gaps)
     if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
@@ -253,6 +258,12 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker
                                           : a.gap.start < b.gap.start;
     });
+  } else if (method == Method::Local) {
+    const Trial original = light_copy(trial);
+    const std::vector<std::string> reasons =
+        apply_method(method, original, trial, gaps, options, stats);
+    for (size_t i = 0; i < gaps.size(); ++i) report.gaps.push_back(result_for(gaps[i], method, reasons[i]));
+    if (progress) progress(static_cast<int>(gapped.size()), static_cast<int>(gapped.size()), "all gapped markers");
   } else {
     const Trial original = light_copy(trial);
     int done = 0;

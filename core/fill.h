@@ -12,9 +12,11 @@
 
 namespace gapless {
 
-// Auto picks, per gap, the candidate (Pca R2, Linear, Spline, Rigid, Pattern)
+// Local: pca R2 in a per-frame segment frame of three donor markers (see
+// donor_fill.h). Auto picks, per gap, the candidate (Pca R2, Local, Linear,
+// Spline, Rigid, Pattern)
 // with the lowest self-validated error on this trial (see validate.h).
-enum class Method { Pca, Pca2013, Linear, Spline, Rigid, Pattern, Auto };
+enum class Method { Pca, Pca2013, Linear, Spline, Rigid, Pattern, Local, Auto };
 enum class Strategy { R1, R2 };
 
 // How the zeros-basis scores are carried into the no-gaps basis.

@@ -91,8 +91,8 @@ unsigned name_hash(const std::string& name) {
 }  // namespace
 
 const std::vector<Method>& auto_candidates() {
-  static const std::vector<Method> c = {Method::Pca, Method::Spline, Method::Linear, Method::Rigid,
-                                        Method::Pattern};
+  static const std::vector<Method> c = {Method::Pca,   Method::Local,  Method::Spline,
+                                        Method::Linear, Method::Rigid, Method::Pattern};
   return c;
 }
 
@@ -125,6 +125,9 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
           out[i] = g.reason.substr(std::string("not filled: ").size());
     return out;
   }
+  if (method == Method::Local)
+    return fill_local(src, dst, gaps, opt, stats,
+                      std::vector<const std::vector<char>*>(gaps.size(), allowed));
   for (size_t i = 0; i < gaps.size(); ++i) {
     switch (method) {
       case Method::Linear: out[i] = fill_linear(src, dst, gaps[i]); break;
@@ -251,6 +254,14 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
       if (method == Method::Pca) {
         apply_method(method, w, w, all, opt, stats);
         for (size_t k = 0; k < sim.size(); ++k) score(k);
+      } else if (method == Method::Local) {
+        std::vector<const std::vector<char>*> allowed;
+        for (size_t k = 0; k < sim.size(); ++k) allowed.push_back(&donors[owner[k]]);
+        fill_local(w, w, sim, opt, stats, allowed);
+        for (size_t k = 0; k < sim.size(); ++k) score(k);
+        for (const Gap& g : sim)
+          for (int f = g.start; f <= g.end; ++f)
+            for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;
       } else {
         for (size_t k = 0; k < sim.size(); ++k) {
           apply_method(method, w, w, {sim[k]}, opt, stats, &donors[owner[k]]);

@@ -48,6 +48,47 @@ TEST(Rigid, CarriesAMarkerOnARigidSegmentExactly) {
   EXPECT_LT(max_error(t, truth, 2, 390, 399), 1e-6);
 }
 
+TEST(Local, ReconstructsAMarkerOnARotatingSegmentExactly) {
+  // In the segment's own frame the marker does not move: the PCA there
+  // returns it nearly exactly (up to what the per-frame centring on the other,
+  // non-rigid markers leaves), however the segment rotates during the gap;
+  // the global PCA, which sees the rotation, cannot.
+  Trial t = rigid_trial(400);
+  const Trial truth = t;
+  punch(t, 3, 100, 250);
+  punch(t, 2, 390, 399);  // an end gap
+  Trial global = t;
+  FillOptions o;
+  o.method = Method::Local;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  for (const GapResult& g : r->gaps) {
+    EXPECT_TRUE(g.filled) << g.reason;
+    EXPECT_EQ(g.method, Method::Local);
+  }
+  o.method = Method::Pca;
+  ASSERT_TRUE(fill(global, o).ok());
+  EXPECT_LT(max_error(t, truth, 3, 100, 250), 0.1);  // mm, on a segment ~120 mm across
+  EXPECT_LT(max_error(t, truth, 2, 390, 399), 0.1);
+  EXPECT_LT(max_error(t, truth, 3, 100, 250), 0.2 * max_error(global, truth, 3, 100, 250));
+}
+
+TEST(Local, NeedsThreeDonorsMeasuredThroughoutTheGap) {
+  Trial t = synthetic_trial(300, 4, 37);  // 3 others, one of them also missing
+  punch(t, 0, 100, 150);
+  punch(t, 1, 120, 130);
+  FillOptions o;
+  o.method = Method::Local;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  for (const GapResult& g : r->gaps) {
+    if (g.gap.marker != 0) continue;
+    EXPECT_FALSE(g.filled);
+    EXPECT_NE(g.reason.find("segment frame"), std::string::npos) << g.reason;
+    for (int f = 100; f <= 150; ++f) EXPECT_TRUE(std::isnan(t.at(f, 0, 0)));
+  }
+}
+
 TEST(Pattern, FollowsAnOffsetDonorExactly) {
   Trial t = synthetic_trial(300, 6, 41);
   for (int f = 0; f < 300; ++f)
@@ -74,7 +115,7 @@ TEST(Validation, ScoresEveryCandidateReproducibly) {
   ASSERT_EQ(ra->gaps.size(), 2u);
   for (size_t i = 0; i < 2; ++i) {
     const GapResult& g = ra->gaps[i];
-    ASSERT_EQ(g.expected.size(), 5u);  // pca, spline, linear, rigid, pattern
+    ASSERT_EQ(g.expected.size(), 6u);  // pca, local, spline, linear, rigid, pattern
     for (size_t k = 0; k < g.expected.size(); ++k) {
       EXPECT_EQ(g.expected[k].mean_error, rb->gaps[i].expected[k].mean_error);  // seeded
       if (g.expected[k].simulated > 0) {

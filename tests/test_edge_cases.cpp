@@ -13,8 +13,8 @@ using testing::max_error;
 using testing::punch;
 using testing::synthetic_trial;
 
-const std::vector<Method> kAll = {Method::Pca,   Method::Linear,  Method::Spline,
-                                  Method::Rigid, Method::Pattern, Method::Auto};
+const std::vector<Method> kAll = {Method::Pca,     Method::Linear, Method::Spline, Method::Rigid,
+                                  Method::Pattern, Method::Local,  Method::Auto};
 
 // Filled gaps hold finite values, unfilled ones NaN, and every result says which.
 void expect_honest(const Trial& t, const FillReport& r) {
@@ -37,7 +37,8 @@ TEST(EdgeCases, AllMarkersMissingInSomeFrames) {
     Result<FillReport> r = fill(c, o);
     ASSERT_TRUE(r.ok());
     expect_honest(c, *r);
-    if (method == Method::Pca || method == Method::Rigid || method == Method::Pattern) {
+    if (method == Method::Pca || method == Method::Rigid || method == Method::Pattern ||
+        method == Method::Local) {
       // Nothing measured during the gap: nothing to carry the markers through it.
       for (const GapResult& g : r->gaps) EXPECT_FALSE(g.filled) << method_name(method);
     } else {

@@ -31,7 +31,7 @@ Trial gapped_balance_trial(const std::string& dir) {
 }
 
 std::vector<Method> methods() {
-  return {Method::Pca, Method::Spline, Method::Rigid, Method::Pattern, Method::Auto};
+  return {Method::Pca, Method::Spline, Method::Rigid, Method::Pattern, Method::Local, Method::Auto};
 }
 
 TEST(Invariance, MarkerOrderDoesNotChangeTheFill) {

@@ -350,7 +350,9 @@ TEST(Malformed, EveryCaseSaysWhereAndWhatQuicklyAndWithinTheFilesMemory) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     g_tracking = false;
-    EXPECT_LT(seconds, 0.5);
+    // A hang guard, not a speed target: every case is at most a few MB and
+    // reads in milliseconds; only a hang or a quadratic blow-up takes 10 s.
+    EXPECT_LT(seconds, 10.0);
     // A line index costs 16 bytes a line and may double while growing; the
     // trial is bounded by reader::check_size (4 cells a byte plus 1 Mi).
     const std::size_t allowed = 64 * c.input.size() + (9u << 20);

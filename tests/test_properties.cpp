@@ -39,7 +39,7 @@ struct Variant {
 };
 
 std::vector<Variant> variants() {
-  std::vector<Variant> v(6);
+  std::vector<Variant> v(10);
   v[0].name = "pca r2";
   v[1].name = "pca r1";
   v[1].opt.strategy = Strategy::R1;
@@ -51,6 +51,14 @@ std::vector<Variant> variants() {
   v[4].opt.method = Method::Spline;
   v[5].name = "pca2013";
   v[5].opt.method = Method::Pca2013;
+  v[6].name = "rigid";
+  v[6].opt.method = Method::Rigid;
+  v[7].name = "pattern";
+  v[7].opt.method = Method::Pattern;
+  v[8].name = "local";
+  v[8].opt.method = Method::Local;
+  v[9].name = "auto";
+  v[9].opt.method = Method::Auto;
   return v;
 }
 
@@ -109,6 +117,10 @@ TEST(Properties, RandomGapsInGapFreeTrials) {
             continue;
           }
           if (v.opt.strategy == Strategy::R1 && !interp) continue;  // may lack complete frames
+          // Donor-based methods may find no donor; auto falls back to pca.
+          if (v.opt.method == Method::Rigid || v.opt.method == Method::Pattern ||
+              v.opt.method == Method::Local)
+            continue;
           EXPECT_TRUE(g.filled) << what << ": " << original.markers[g.gap.marker] << " "
                                 << g.gap.start << ".." << g.gap.end << " " << g.reason;
         }
