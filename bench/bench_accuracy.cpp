@@ -151,6 +151,7 @@ std::vector<MethodRow> paper_methods() {
           {"pca2013 (tables' neighbours, 40 PCs)", options_for(Method::Pca2013), true},
           {"pca (R2)", options_for(Method::Pca)},
           {"local", options_for(Method::Local)},
+          {"blend", options_for(Method::Blend)},
           {"auto", options_for(Method::Auto)}};
 }
 
@@ -201,8 +202,8 @@ void paper_protocol(const Trial& t) {
   }
 
   std::printf("\nPer marker, mean / max Euclidean error (mm):\n\n| marker |");
-  const int shown[] = {2, 3, 4, 5};  // pca2013, pca, local, auto
-  const char* short_name[] = {"", "", "pca2013", "pca", "local", "auto"};
+  const int shown[] = {2, 3, 4, 6};  // pca2013, pca, local, auto
+  const char* short_name[] = {"", "", "pca2013", "pca", "local", "blend", "auto"};
   for (int keep : paper::kKeepFrames)
     for (int m : shown) std::printf(" %d: %s |", keep, short_name[m]);
   std::printf("\n|---|");
@@ -221,7 +222,7 @@ void paper_protocol(const Trial& t) {
   std::map<std::string, int> chosen;
   for (int k = 0; k < nk; ++k)
     for (size_t r = 0; r < rows.size(); ++r)
-      for (const GapResult& g : at(5, k, r).report.gaps) ++chosen[method_name(g.method)];
+      for (const GapResult& g : at(6, k, r).report.gaps) ++chosen[method_name(g.method)];
   std::string line;
   for (const auto& [name, count] : chosen)
     line += (line.empty() ? "" : ", ") + name + " " + std::to_string(count);
@@ -557,6 +558,7 @@ void multigap() {
       {"rigid", options_for(Method::Rigid)},
       {"pattern", options_for(Method::Pattern)},
       {"local", options_for(Method::Local)},
+      {"blend", options_for(Method::Blend)},
       {"auto", options_for(Method::Auto)}};
   const int nm = static_cast<int>(methods.size());
   constexpr int kSeeds = 5;
@@ -686,6 +688,57 @@ void multigap() {
     std::printf("| %s | %d | %s |\n", methods[m].name.c_str(), sum, line.c_str());
   }
   std::printf("\n");
+  // Calibration of auto's predicted error: per filled gap with a validated
+  // score for the chosen method, the true mean error over the gap against
+  // the predicted mean and max (self-validation).
+  {
+    int auto_m = -1;
+    for (int m = 0; m < nm; ++m)
+      if (methods[m].o.method == Method::Auto) auto_m = m;
+    std::vector<int> n(5, 0), under_max(5, 0), under_2mean(5, 0);
+    std::vector<std::vector<double>> ratio(5);
+    for (int s = 0; s < ns && auto_m >= 0; ++s) {
+      std::map<std::pair<int, int>, double> e;  // (marker, frame) -> error mm
+      for (size_t k = 0; k < removed[s].samples.size(); ++k)
+        e[{removed[s].samples[k].second, removed[s].samples[k].first}] = err[s * nm + auto_m][k];
+      const double mm = mm_per_unit(targets[scenarios[s].target].units);
+      for (const GapResult& g : auto_report[s].gaps) {
+        if (!g.filled) continue;
+        const MethodScore* sc = nullptr;
+        for (const MethodScore& x : g.expected)
+          if (x.method == g.method && x.simulated > 0) sc = &x;
+        if (!sc) continue;
+        double sum = 0;
+        int cnt = 0;
+        for (int f = g.gap.start; f <= g.gap.end; ++f) {
+          auto it = e.find({g.gap.marker, f});
+          if (it != e.end() && std::isfinite(it->second)) sum += it->second, ++cnt;
+        }
+        if (cnt == 0) continue;
+        const double truth = sum / cnt;
+        for (int b : {bin_of(g.gap.length()), 4}) {
+          ++n[b];
+          under_max[b] += truth <= sc->max_error * mm;
+          under_2mean[b] += truth <= 2 * sc->mean_error * mm;
+          if (sc->mean_error > 0) ratio[b].push_back(truth / (sc->mean_error * mm));
+        }
+      }
+    }
+    std::printf("Calibration of auto's expected error (filled gaps with a validated score; true "
+                "mean error of the gap against the prediction):\n\n| gap length | gaps | true mean "
+                "≤ predicted max | true mean ≤ 2 × predicted mean | median true / predicted "
+                "mean |\n|---|---|---|---|---|\n");
+    const char* names[] = {kBinNames[0], kBinNames[1], kBinNames[2], kBinNames[3], "all"};
+    for (int b = 0; b < 5; ++b) {
+      std::vector<double>& r = ratio[b];
+      std::sort(r.begin(), r.end());
+      std::printf("| %s | %d | %.1f%% | %.1f%% | %s |\n", names[b], n[b],
+                  n[b] ? 100.0 * under_max[b] / n[b] : 0.0,
+                  n[b] ? 100.0 * under_2mean[b] / n[b] : 0.0,
+                  r.empty() ? "–" : fmt(r[r.size() / 2], "%.2f").c_str());
+    }
+    std::printf("\n");
+  }
   // What auto picked, per gap-length bin (gaps, not samples).
   std::vector<std::map<std::string, int>> picks(4);
   for (int s = 0; s < ns; ++s)

@@ -28,6 +28,7 @@ const char* method_name(Method method) {
     case Method::Rigid: return "rigid";
     case Method::Pattern: return "pattern";
     case Method::Local: return "local";
+    case Method::Blend: return "blend";
     case Method::Auto: return "auto";
   }
   return "?";
@@ -35,7 +36,7 @@ const char* method_name(Method method) {
 
 bool parse_method(const std::string& text, Method* method) {
   for (Method m : {Method::Pca, Method::Pca2013, Method::Linear, Method::Spline, Method::Rigid,
-                   Method::Pattern, Method::Local, Method::Auto})
+                   Method::Pattern, Method::Local, Method::Blend, Method::Auto})
     if (text == method_name(m)) {
       *method = m;
       return true;
@@ -157,7 +158,14 @@ void set_jumps(const Trial& t, const std::vector<double>& typical, GapResult& r)
   if (!r.gap.at_end) r.jump_end = step(r.gap.end, r.gap.end + 1);
 }
 
-// The candidate with the lowest expected mean error, in order of preference.
+// The candidates in order of preference: lowest expected mean error first,
+// except that the model average (blend, else pca) stays first unless another
+// candidate's expected error is below kSwitchMargin times its own. Each
+// expectation rests on one or two simulated gaps, so small differences are
+// noise; on the paper's balance trial, choosing on them alone picked rigid or
+// pattern for long gaps where they drift.
+constexpr double kSwitchMargin = 0.5;
+
 std::vector<Method> preference(const std::vector<MethodScore>& scores, const Gap& gap) {
   std::vector<MethodScore> s;
   for (const MethodScore& m : scores)
@@ -165,14 +173,22 @@ std::vector<Method> preference(const std::vector<MethodScore>& scores, const Gap
   std::stable_sort(s.begin(), s.end(), [](const MethodScore& a, const MethodScore& b) {
     return a.mean_error < b.mean_error;
   });
+  for (Method prior : {Method::Blend, Method::Pca}) {
+    auto it = std::find_if(s.begin(), s.end(), [&](const MethodScore& m) { return m.method == prior; });
+    if (it == s.end()) continue;
+    if (!(s.front().mean_error < kSwitchMargin * it->mean_error)) std::rotate(s.begin(), it, it + 1);
+    break;
+  }
   std::vector<Method> order;
   for (const MethodScore& m : s) order.push_back(m.method);
   // Unvalidated fallbacks: splines win on short gaps (Federolf 2013, Fig. 7).
   const std::vector<Method> fallback =
-      gap.length() <= 10 ? std::vector<Method>{Method::Spline, Method::Pca, Method::Rigid,
-                                               Method::Pattern, Method::Linear}
-                         : std::vector<Method>{Method::Pca, Method::Rigid, Method::Pattern,
-                                               Method::Spline, Method::Linear};
+      gap.length() <= 10 ? std::vector<Method>{Method::Spline, Method::Blend, Method::Pca,
+                                               Method::Local, Method::Rigid, Method::Pattern,
+                                               Method::Linear}
+                         : std::vector<Method>{Method::Blend, Method::Pca, Method::Local,
+                                               Method::Rigid, Method::Pattern, Method::Spline,
+                                               Method::Linear};
   for (Method m : fallback)
     if (std::find(order.begin(), order.end(), m) == order.end()) order.push_back(m);
   return order;
@@ -202,6 +218,14 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
         if (why.empty())
           for (int f = gap.start; f <= gap.end; ++f)
             for (int a = 0; a < 3; ++a) trial.at(f, gap.marker, a) = from.at(f, gap.marker, a);
+      } else if (m == Method::Blend) {
+        why = !pca_reason[i].empty() ? "pca: " + pca_reason[i]
+              : !local_reason[i].empty() ? "local: " + local_reason[i] : "";
+        if (why.empty())
+          for (int f = gap.start; f <= gap.end; ++f)
+            for (int a = 0; a < 3; ++a)
+              trial.at(f, gap.marker, a) =
+                  0.5 * (pca.at(f, gap.marker, a) + local.at(f, gap.marker, a));
       } else {
         why = apply_method(m, original, trial, {gap}, opt, stats)[0];
       }
@@ -236,7 +260,8 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   const std::vector<Range> ranges = measured_ranges(trial);
   const Method method = options.method;
   const bool needs_stats = method == Method::Rigid || method == Method::Pattern ||
-                           method == Method::Local || method == Method::Auto;
+                           method == Method::Local || method == Method::Blend ||
+                           method == Method::Auto;
   std::vector<int> gapped;
   for (const Gap& g : gaps)
     if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
@@ -258,7 +283,7 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker
                                           : a.gap.start < b.gap.start;
     });
-  } else if (method == Method::Local) {
+  } else if (method == Method::Local || method == Method::Blend) {
     const Trial original = light_copy(trial);
     const std::vector<std::string> reasons =
         apply_method(method, original, trial, gaps, options, stats);

@@ -13,10 +13,11 @@
 namespace gapless {
 
 // Local: pca R2 in a per-frame segment frame of three donor markers (see
-// donor_fill.h). Auto picks, per gap, the candidate (Pca R2, Local, Linear,
+// donor_fill.h). Blend: the mean of the (border-blended) pca and local fills,
+// a two-model average. Auto picks, per gap, the candidate (Pca R2, Local, Linear,
 // Spline, Rigid, Pattern)
 // with the lowest self-validated error on this trial (see validate.h).
-enum class Method { Pca, Pca2013, Linear, Spline, Rigid, Pattern, Local, Auto };
+enum class Method { Pca, Pca2013, Linear, Spline, Rigid, Pattern, Local, Blend, Auto };
 enum class Strategy { R1, R2 };
 
 // How the zeros-basis scores are carried into the no-gaps basis.
@@ -53,6 +54,10 @@ struct FillOptions {
   // seeded positions per gap where the marker was measured. Always on for
   // Auto; for the other methods only when `validate` is set.
   bool validate = false;
+  // Border blending (interpolate.h) of the model-based fills that do not
+  // meet the measured samples by construction: local, and pca when chosen by
+  // auto. The published methods (pca, pca2013) run unblended.
+  bool blend = true;
   int validation_positions = 2;
   unsigned seed = 1;
 };

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace gapless {
@@ -125,6 +126,46 @@ std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap) {
         return "spline is not finite (degenerate knots)";
       }
   return "";
+}
+
+void blend_borders(const Trial& src, Trial& dst, const Gap& gap) {
+  const int m = gap.marker, s = gap.start, e = gap.end, len = gap.length();
+  for (int f = s; f <= e; ++f)
+    if (dst.missing(f, m)) return;
+  const int frames = static_cast<int>(src.num_frames());
+  // Offset at a border: measured neighbour `b` minus the fill extrapolated
+  // from its edge sample `g` (and the next one inward, `g2`, when it exists).
+  auto offset = [&](int b, int g, int g2, double* out) {
+    if (b < 0 || b >= frames || src.missing(b, m)) return false;
+    for (int a = 0; a < 3; ++a) {
+      const double slope = len >= 2 ? dst.at(g, m, a) - dst.at(g2, m, a) : 0.0;
+      out[a] = src.at(b, m, a) - (dst.at(g, m, a) + slope);
+    }
+    return true;
+  };
+  double o0[3], o1[3];
+  const bool has0 = !gap.at_start && offset(s - 1, s, s + 1, o0);
+  const bool has1 = !gap.at_end && offset(e + 1, e, e - 1, o1);
+  if (!has0 && !has1) return;
+  const int decay = std::max(
+      1, std::min(len, src.rate > 0 ? static_cast<int>(std::lround(kBlendDecaySeconds * src.rate))
+                                    : 20));
+  for (int f = s; f <= e; ++f) {
+    for (int a = 0; a < 3; ++a) {
+      double c;
+      if (has0 && has1) {
+        const double w = double(f - s + 1) / (len + 1);
+        c = (1 - w) * o0[a] + w * o1[a];
+      } else if (has0) {
+        const int k = f - s;  // frames into the gap
+        c = k < decay ? o0[a] * (1.0 - double(k) / decay) : 0.0;
+      } else {
+        const int k = e - f;
+        c = k < decay ? o1[a] * (1.0 - double(k) / decay) : 0.0;
+      }
+      dst.at(f, m, a) += c;
+    }
+  }
 }
 
 }  // namespace gapless

@@ -25,4 +25,17 @@ std::string fill_spline(const Trial& src, Trial& dst, const Gap& gap);
 
 constexpr int kSplineKnotsPerSide = 3;
 
+// Border blending (after Tits et al. 2018): a model-based fill (pca, local)
+// is shifted so it joins the measured samples without a step. The offset at
+// each border is the measured neighbour minus the fill extrapolated one frame
+// outward along its own slope; the correction ramps linearly from the start
+// offset to the end offset across the gap. For a gap touching one end of the
+// trial the single offset decays linearly to 0 over kBlendDecaySeconds (20
+// frames when the rate is unknown), at most the gap. Reads the measured
+// neighbours from `measured`, adjusts the gap's samples in `dst` (which may
+// be `measured`). Does nothing to a gap that is not filled in `dst`.
+void blend_borders(const Trial& measured, Trial& dst, const Gap& gap);
+
+constexpr double kBlendDecaySeconds = 0.2;
+
 }  // namespace gapless

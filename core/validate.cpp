@@ -91,8 +91,10 @@ unsigned name_hash(const std::string& name) {
 }  // namespace
 
 const std::vector<Method>& auto_candidates() {
-  static const std::vector<Method> c = {Method::Pca,   Method::Local,  Method::Spline,
-                                        Method::Linear, Method::Rigid, Method::Pattern};
+  // Blend is scored from the pca and local fills, so it must follow them.
+  static const std::vector<Method> c = {Method::Pca,    Method::Local, Method::Blend,
+                                        Method::Spline, Method::Linear, Method::Rigid,
+                                        Method::Pattern};
   return c;
 }
 
@@ -123,11 +125,35 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
       for (const GapResult& g : r.gaps)
         if (g.gap.marker == gaps[i].marker && g.gap.start == gaps[i].start && !g.filled)
           out[i] = g.reason.substr(std::string("not filled: ").size());
+    if (opt.blend && opt.method == Method::Auto)
+      for (size_t i = 0; i < gaps.size(); ++i)
+        if (out[i].empty()) blend_borders(dst, dst, gaps[i]);
     return out;
   }
-  if (method == Method::Local)
-    return fill_local(src, dst, gaps, opt, stats,
-                      std::vector<const std::vector<char>*>(gaps.size(), allowed));
+  if (method == Method::Blend) {
+    Trial p = src, l = src;
+    FillOptions o = opt;
+    o.method = Method::Auto;  // pca as auto runs it (blended borders)
+    const std::vector<std::string> wp = apply_method(Method::Pca, p, p, gaps, o, stats, allowed);
+    const std::vector<std::string> wl = apply_method(Method::Local, src, l, gaps, opt, stats, allowed);
+    for (size_t i = 0; i < gaps.size(); ++i) {
+      out[i] = !wp[i].empty() ? "pca: " + wp[i] : !wl[i].empty() ? "local: " + wl[i] : "";
+      if (!out[i].empty()) continue;
+      const Gap& g = gaps[i];
+      for (int f = g.start; f <= g.end; ++f)
+        for (int a = 0; a < 3; ++a)
+          dst.at(f, g.marker, a) = 0.5 * (p.at(f, g.marker, a) + l.at(f, g.marker, a));
+    }
+    return out;
+  }
+  if (method == Method::Local) {
+    out = fill_local(src, dst, gaps, opt, stats,
+                     std::vector<const std::vector<char>*>(gaps.size(), allowed));
+    if (opt.blend)
+      for (size_t i = 0; i < gaps.size(); ++i)
+        if (out[i].empty()) blend_borders(src, dst, gaps[i]);
+    return out;
+  }
   for (size_t i = 0; i < gaps.size(); ++i) {
     switch (method) {
       case Method::Linear: out[i] = fill_linear(src, dst, gaps[i]); break;
@@ -233,6 +259,9 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
       for (size_t d = 0; d < ok.size(); ++d)
         for (int f = first; f <= last && ok[d]; ++f) ok[d] = !trial.missing(f, static_cast<int>(d));
     }
+    // The pca and local fills of the simulated gaps (laid out as `truth`),
+    // from which Blend is scored without filling again.
+    std::map<Method, std::vector<double>> kept;
     for (Method method : candidates) {
       punch();
       // Errors of each simulated gap, measured right after it is filled; the
@@ -240,24 +269,51 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
       std::vector<double> gap_mean(sim.size(), kNaN), gap_max(sim.size(), kNaN);
       std::vector<size_t> offset(sim.size(), 0);
       for (size_t k = 1; k < sim.size(); ++k) offset[k] = offset[k - 1] + sim[k - 1].length();
+      const bool keep = method == Method::Pca || method == Method::Local;
+      if (keep) kept[method].assign(truth.size(), kNaN);
       auto score = [&](size_t k) {
         const Gap& g = sim[k];
         double s = 0, mx = 0;
         bool ok = true;
         for (int f = g.start; f <= g.end; ++f) {
-          const double e = euclid(w, truth, f, m, offset[k] + (f - g.start));
+          const size_t i = offset[k] + (f - g.start);
+          const double e = euclid(w, truth, f, m, i);
+          if (keep)
+            for (int a = 0; a < 3; ++a) kept[method][i * 3 + a] = w.at(f, m, a);
           ok = ok && std::isfinite(e);
           s += e, mx = std::max(mx, e);
         }
         if (ok) gap_mean[k] = s / g.length(), gap_max[k] = mx;
       };
-      if (method == Method::Pca) {
+      if (method == Method::Blend) {
+        const auto p = kept.find(Method::Pca), l = kept.find(Method::Local);
+        for (size_t k = 0; k < sim.size() && p != kept.end() && l != kept.end(); ++k) {
+          const Gap& g = sim[k];
+          double s = 0, mx = 0;
+          bool ok = true;
+          for (int f = g.start; f <= g.end; ++f) {
+            const size_t i = offset[k] + (f - g.start);
+            double e2 = 0;
+            for (int a = 0; a < 3; ++a) {
+              const double d = 0.5 * (p->second[i * 3 + a] + l->second[i * 3 + a]) - truth[i * 3 + a];
+              e2 += d * d;
+            }
+            const double e = std::sqrt(e2);
+            ok = ok && std::isfinite(e);
+            s += e, mx = std::max(mx, e);
+          }
+          if (ok) gap_mean[k] = s / g.length(), gap_max[k] = mx;
+        }
+      } else if (method == Method::Pca) {
         apply_method(method, w, w, all, opt, stats);
         for (size_t k = 0; k < sim.size(); ++k) score(k);
       } else if (method == Method::Local) {
         std::vector<const std::vector<char>*> allowed;
         for (size_t k = 0; k < sim.size(); ++k) allowed.push_back(&donors[owner[k]]);
-        fill_local(w, w, sim, opt, stats, allowed);
+        const std::vector<std::string> why = fill_local(w, w, sim, opt, stats, allowed);
+        if (opt.blend)
+          for (size_t k = 0; k < sim.size(); ++k)
+            if (why[k].empty()) blend_borders(w, w, sim[k]);
         for (size_t k = 0; k < sim.size(); ++k) score(k);
         for (const Gap& g : sim)
           for (int f = g.start; f <= g.end; ++f)

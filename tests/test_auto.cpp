@@ -115,7 +115,7 @@ TEST(Validation, ScoresEveryCandidateReproducibly) {
   ASSERT_EQ(ra->gaps.size(), 2u);
   for (size_t i = 0; i < 2; ++i) {
     const GapResult& g = ra->gaps[i];
-    ASSERT_EQ(g.expected.size(), 6u);  // pca, local, spline, linear, rigid, pattern
+    ASSERT_EQ(g.expected.size(), 7u);  // pca, local, blend, spline, linear, rigid, pattern
     for (size_t k = 0; k < g.expected.size(); ++k) {
       EXPECT_EQ(g.expected[k].mean_error, rb->gaps[i].expected[k].mean_error);  // seeded
       if (g.expected[k].simulated > 0) {
@@ -170,6 +170,37 @@ TEST(Continuity, JumpsAreReportedRelativeToTypicalSteps) {
   EXPECT_GT(interior.jump_start, 0.0);
   EXPECT_FALSE(r->gaps[1].filled);
   EXPECT_TRUE(std::isnan(r->gaps[1].jump_start));
+}
+
+TEST(Continuity, BorderBlendingRemovesTheStepOfAModelFill) {
+  // A PCA fill of a marker whose relation to the others drifts has a step at
+  // the borders; local blends it away, pca (the published method) keeps it.
+  Trial t = synthetic_trial(900, 10, 71, 0.05);
+  for (int f = 300; f < 600; ++f) t.at(f, 4, 0) += 15.0;  // a shift the other markers do not show
+  punch(t, 4, 400, 520);
+  punch(t, 2, 850, 899);  // an end gap: one-sided, decays
+  FillOptions o;
+  o.method = Method::Pca;
+  Trial plain = t;
+  Result<FillReport> rp = fill(plain, o);
+  o.method = Method::Local;
+  Trial blended = t;
+  Result<FillReport> rb = fill(blended, o);
+  ASSERT_TRUE(rp.ok() && rb.ok());
+  const GapResult& p = rp->gaps[1];
+  const GapResult& b = rb->gaps[1];
+  ASSERT_EQ(p.gap.marker, 4);
+  ASSERT_TRUE(p.filled && b.filled) << p.reason << b.reason;
+  EXPECT_GT(p.jump_start + p.jump_end, 6.0);  // the unblended step is visible
+  EXPECT_LT(b.jump_start, 3.0);               // blended: about an ordinary step
+  EXPECT_LT(b.jump_end, 3.0);
+  const GapResult& end = rb->gaps[0];
+  ASSERT_EQ(end.gap.marker, 2);
+  EXPECT_TRUE(end.filled) << end.reason;
+  EXPECT_LT(end.jump_start, 3.0);
+  // Measured samples untouched by the blending.
+  for (size_t i = 0; i < t.xyz.size(); ++i)
+    if (!std::isnan(t.xyz[i])) ASSERT_EQ(t.xyz[i], blended.xyz[i]);
 }
 
 TEST(Validation, OptionalForASingleMethod) {
