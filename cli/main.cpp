@@ -156,7 +156,22 @@ FillOptions fill_options(const Args& a, Method default_method) {
   return o;
 }
 
+// The CLI reads a whole file into memory and keeps the trial plus the PCA's
+// working copies beside it: about 3 x the file's size at peak (a 216 MB CSV
+// of 120 000 frames x 60 markers peaks at 432 MB). Files past this limit are
+// refused before anything is read. (The page's limit is 200 MB: wasm32.)
+constexpr double kMaxInputBytes = 2048.0 * 1048576.0;
+
 bool read_input(const std::string& path, Trial* trial, int* code) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && static_cast<double>(st.st_size) > kMaxInputBytes) {
+    *code = fail(kBadInput, path + ": the file is " +
+                                std::to_string(static_cast<long long>(st.st_size / 1048576)) +
+                                " MB, over the 2048 MB limit of the command-line tool (it holds "
+                                "the file, the parsed trial and the fill's working copies in "
+                                "memory); split the trial into shorter parts");
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *code = fail(kBadInput, path + ": cannot open file");

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
@@ -123,6 +124,19 @@ TEST_F(Cli, BadInputExitsOneNamingTheLineAndLeavesNoOutput) {
   EXPECT_NE(r.out.find("not a number"), std::string::npos) << r.out;
   EXPECT_NE(access(out.c_str(), F_OK), 0) << "no output may be written for bad input";
   EXPECT_EQ(run_cli("info " + tmp_ + "/does-not-exist.trc").code, 1);
+}
+
+TEST_F(Cli, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  // A sparse 3 GB file: refused from its size alone (reading it would take
+  // seconds and gigabytes).
+  const std::string in = tmp_ + "/huge.trc";
+  { std::ofstream(in, std::ios::binary) << "PathFileType\t4\t(X/Y/Z)\thuge.trc\n"; }
+  std::filesystem::resize_file(in, 3ull << 30);
+  const std::string out = tmp_ + "/huge_filled.trc";
+  CliRun r = run_cli("fill " + in + " -o " + out);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("3072 MB, over the 2048 MB limit"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST_F(Cli, SeveralFilesGoToAFolderWithASummary) {
