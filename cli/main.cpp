@@ -31,7 +31,7 @@ const char* kUsageText =
     "  gapless fill FILE... -o OUTDIR [fill options] [--report REPORTDIR]\n"
     "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
     "fill options:\n"
-    "  --method auto|pca|pca2013|linear|spline|rigid|pattern|local   (default auto)\n"
+    "  --method auto|pca|pca2013|linear|spline|rigid|pattern|local|blend   (default auto)\n"
     "  --no-validate                        (skip self-validation; auto always validates)\n"
     "  --seed N                             (self-validation positions; default 1)\n"
     "  --strategy r1|r2                     (pca; default r2)\n"
@@ -113,7 +113,7 @@ FillOptions fill_options(const Args& a, Method default_method) {
   o.method = default_method;
   if (a.has("--method") && !parse_method(a.get("--method"), &o.method))
     throw UsageError{"unknown method '" + a.get("--method") +
-                     "' (auto, pca, pca2013, linear, spline, rigid, pattern, local)"};
+                     "' (auto, pca, pca2013, linear, spline, rigid, pattern, local, blend)"};
   o.validate = !a.has("--no-validate");
   if (a.has("--seed")) {
     const double n = parse_number("--seed", a.get("--seed"));

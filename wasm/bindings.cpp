@@ -95,7 +95,7 @@ bool read_options(const val& options, gapless::FillOptions* out, std::string* er
     const std::string name = method.as<std::string>();
     if (!gapless::parse_method(name, &o.method)) {
       *error = "unknown method \"" + name +
-               "\" (expected auto, pca, pca2013, linear, spline, rigid, pattern or local)";
+               "\" (expected auto, pca, pca2013, linear, spline, rigid, pattern, local or blend)";
       return false;
     }
   }
