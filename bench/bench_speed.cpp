@@ -4,7 +4,13 @@
 //  case 3  120 000 frames x 60 markers made from real data, 30 markers with a real
 //          gap pattern (walkingOptiTrack.c3d) repeated, pca R2
 // Prints medians over repeated runs. `make-case3 OUT.csv` writes case 3 as a
-// CSV so the WebAssembly benchmarks time the very same input.
+// CSV so the WebAssembly benchmarks time the very same input
+// (`--case3-file OUT.csv` then reads it back here too). `--json` prints one
+// machine-readable object instead of the table (bench/web/run-speed.mjs).
+//
+//   gapless_bench_speed [RUNS] [--no-case3]
+//   gapless_bench_speed [--runs N] [--case 1,2,3] [--case3-file F.csv] [--json]
+//   gapless_bench_speed make-case3 OUT.csv
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -12,10 +18,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,17 +36,34 @@ std::string data_dir() {
   return env && *env ? env : GAPLESS_DEFAULT_DATA;
 }
 
-Trial load(const std::string& rel) {
-  std::ifstream in(data_dir() + "/" + rel, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  Result<Trial> t = read_trial(ss.str());
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double g_open_ms = 0;  // read_trial of the last file loaded (what the page calls "open")
+
+// One copy of the file in memory (not a stream plus its string), so the peak
+// RSS of case 3 is not inflated by the benchmark's own loading.
+Trial load_path(const std::string& path) {
+  std::string bytes;
+  if (std::FILE* in = std::fopen(path.c_str(), "rb")) {
+    std::fseek(in, 0, SEEK_END);
+    bytes.resize(static_cast<size_t>(std::max(0L, std::ftell(in))));
+    std::fseek(in, 0, SEEK_SET);
+    bytes.resize(std::fread(bytes.data(), 1, bytes.size(), in));
+    std::fclose(in);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<Trial> t = read_trial(bytes);
+  g_open_ms = ms_since(t0);
   if (!t) {
-    std::fprintf(stderr, "bench: %s: %s (set GAPLESS_DATA)\n", rel.c_str(), t.error().c_str());
+    std::fprintf(stderr, "bench: %s: %s (set GAPLESS_DATA)\n", path.c_str(), t.error().c_str());
     std::exit(1);
   }
-  return *t;
+  return std::move(*t);
 }
+
+Trial load(const std::string& rel) { return load_path(data_dir() + "/" + rel); }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -85,7 +106,8 @@ Trial case3() {
         t.at(f, m, a) = v;
       }
   }
-  const int pf = static_cast<int>(pattern.num_frames()), pm = static_cast<int>(pattern.num_markers());
+  const int pf = static_cast<int>(pattern.num_frames()),
+            pm = static_cast<int>(pattern.num_markers());
   for (int i = 0; i < 30; ++i) {
     const int m = 2 * i, source = i % pm, shift = 997 * (i / pm);
     for (int f = 0; f < frames; ++f)
@@ -101,7 +123,9 @@ double peak_rss_mb() {
   return u.ru_maxrss / 1024.0;
 }
 
-double median_ms(const Trial& gapped, const FillOptions& opt, int runs, FillReport* last) {
+// Also leaves the last filled trial in `filled` (for timing the write).
+double median_ms(const Trial& gapped, const FillOptions& opt, int runs, FillReport* last,
+                 std::vector<double>* sorted, Trial* filled) {
   std::vector<double> ms;
   for (int i = 0; i < runs; ++i) {
     Trial t = gapped;
@@ -113,21 +137,62 @@ double median_ms(const Trial& gapped, const FillOptions& opt, int runs, FillRepo
       std::exit(1);
     }
     *last = *r;
+    if (i + 1 == runs) *filled = std::move(t);
     ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
   std::sort(ms.begin(), ms.end());
+  *sorted = ms;
   return ms[ms.size() / 2];
 }
 
-void row(const char* name, const Trial& t, const FillOptions& opt, int runs) {
+struct Row {
+  const char* id;      // stable key for the JSON consumers, e.g. "1-pca-r2"
+  const char* name;    // the table's label
+  const char* method;  // as the page and the CLI spell it
+};
+
+bool g_json = false;
+bool g_first_row = true;
+
+void row(const Row& what, const Trial& t, const FillOptions& opt, int runs) {
   FillReport r;
-  const double ms = median_ms(t, opt, runs, &r);
+  std::vector<double> all;
+  Trial filled;
+  const double ms = median_ms(t, opt, runs, &r, &all, &filled);
+  const auto w0 = std::chrono::steady_clock::now();
+  const Result<std::string> written = write_trial(filled);
+  const double write_ms = ms_since(w0);
+  if (!written) {
+    std::fprintf(stderr, "write failed: %s\n", written.error().c_str());
+    std::exit(1);
+  }
   int markers = 0, last = -1;
   for (const GapResult& g : r.gaps) markers += g.gap.marker != last, last = g.gap.marker;
-  std::printf("| %s | %zu x %zu | %d | %zu | %d | %.1f | %.2f | %d |\n", name, t.num_frames(),
-              t.num_markers(), markers, r.gaps.size(), r.filled_count(), ms,
-              markers ? ms / markers : 0.0, runs);
+  if (g_json) {
+    std::printf(
+        "%s\n    {\"id\": \"%s\", \"name\": \"%s\", \"method\": \"%s\", \"frames\": %zu, "
+        "\"markers\": %zu, \"gappedMarkers\": %d, \"gaps\": %zu, \"filled\": %d, "
+        "\"runs\": %d, \"medianMs\": %.4f, \"minMs\": %.4f, \"maxMs\": %.4f, "
+        "\"openMs\": %.3f, \"writeMs\": %.3f}",
+        g_first_row ? "" : ",", what.id, what.name, what.method, t.num_frames(), t.num_markers(),
+        markers, r.gaps.size(), r.filled_count(), runs, ms, all.front(), all.back(), g_open_ms,
+        write_ms);
+    g_first_row = false;
+  } else {
+    std::printf("| %s | %zu x %zu | %d | %zu | %d | %.1f | %.2f | %d |\n", what.name,
+                t.num_frames(), t.num_markers(), markers, r.gaps.size(), r.filled_count(), ms,
+                markers ? ms / markers : 0.0, runs);
+  }
   std::fflush(stdout);
+}
+
+int usage() {
+  std::fprintf(
+      stderr,
+      "usage: gapless_bench_speed [RUNS] [--no-case3]\n"
+      "       gapless_bench_speed [--runs N] [--case 1,2,3] [--case3-file F.csv] [--json]\n"
+      "       gapless_bench_speed make-case3 OUT.csv\n");
+  return 2;
 }
 
 }  // namespace
@@ -138,39 +203,81 @@ int main(int argc, char** argv) {
     std::FILE* out = std::fopen(argv[2], "wb");
     if (!out) return 1;
     std::fprintf(out, "Frame,Time");
-    for (const std::string& m : t.markers) std::fprintf(out, ",%s_X,%s_Y,%s_Z", m.c_str(), m.c_str(), m.c_str());
+    for (const std::string& m : t.markers)
+      std::fprintf(out, ",%s_X,%s_Y,%s_Z", m.c_str(), m.c_str(), m.c_str());
     std::fprintf(out, "\n");
     for (size_t f = 0; f < t.num_frames(); ++f) {
       std::fprintf(out, "%zu,%.5f", f + 1, t.times[f]);
       for (size_t i = 0; i < t.num_markers() * 3; ++i) {
         const double v = t.xyz[f * t.num_markers() * 3 + i];
-        if (std::isnan(v)) std::fprintf(out, ",");
-        else std::fprintf(out, ",%.3f", v);
+        if (std::isnan(v))
+          std::fprintf(out, ",");
+        else
+          std::fprintf(out, ",%.3f", v);
       }
       std::fprintf(out, "\n");
     }
     std::fclose(out);
     return 0;
   }
-  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 21;
-  std::printf("| case | frames x markers | gapped markers | gaps | filled | median ms | ms per gapped "
-              "marker | runs |\n|---|---|---|---|---|---|---|---|\n");
+  int runs = 21;
+  bool cases[4] = {false, true, true, true};
+  std::string case3_file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--json") {
+      g_json = true;
+    } else if (a == "--no-case3") {
+      cases[3] = false;
+    } else if (a == "--runs" && has_value) {
+      runs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--case" && has_value) {
+      cases[1] = cases[2] = cases[3] = false;
+      for (const char* c = argv[++i]; *c; ++c)
+        if (*c >= '1' && *c <= '3')
+          cases[*c - '0'] = true;
+        else if (*c != ',')
+          return usage();
+    } else if (a == "--case3-file" && has_value) {
+      case3_file = argv[++i];
+    } else if (!a.empty() && a[0] >= '0' && a[0] <= '9') {
+      runs = std::max(1, std::atoi(a.c_str()));
+    } else {
+      return usage();
+    }
+  }
+  if (g_json)
+    std::printf("{\n  \"runs\": %d,\n  \"rows\": [", runs);
+  else
+    std::printf(
+        "| case | frames x markers | gapped markers | gaps | filled | median ms | ms per gapped "
+        "marker | runs |\n|---|---|---|---|---|---|---|---|\n");
   FillOptions pca, auto_opt, r1, p2013;
   auto_opt.method = Method::Auto;
   r1.strategy = Strategy::R1;
   p2013.method = Method::Pca2013;
   p2013.near = {"LTIB", "LTHI"};
   p2013.second = {"LANK", "LASIS"};
-  const Trial c1 = balance_case();
-  row("1: balance, pca R2", c1, pca, runs);
-  row("1: balance, pca R1", c1, r1, runs);
-  row("1: balance, pca2013", c1, p2013, runs);
-  const Trial c2 = load("kineticstoolkit/sprintbasket.c3d");
-  row("2: sprintbasket, pca R2", c2, pca, runs);
-  row("2: sprintbasket, auto", c2, auto_opt, std::max(1, runs / 4));
-  if (argc > 2 && std::string(argv[2]) == "--no-case3") return 0;
-  const Trial c3 = case3();
-  row("3: 120k x 60, pca R2", c3, pca, 3);
-  std::printf("\npeak resident memory: %.0f MB\n", peak_rss_mb());
+  if (cases[1]) {
+    const Trial c1 = balance_case();
+    row({"1-pca-r2", "1: balance, pca R2", "pca R2"}, c1, pca, runs);
+    row({"1-pca-r1", "1: balance, pca R1", "pca R1"}, c1, r1, runs);
+    row({"1-pca2013", "1: balance, pca2013", "pca2013"}, c1, p2013, runs);
+  }
+  if (cases[2]) {
+    const Trial c2 = load("kineticstoolkit/sprintbasket.c3d");
+    row({"2-pca-r2", "2: sprintbasket, pca R2", "pca R2"}, c2, pca, runs);
+    row({"2-auto", "2: sprintbasket, auto", "auto"}, c2, auto_opt, std::max(1, runs / 4));
+  }
+  if (cases[3]) {
+    const Trial c3 = case3_file.empty() ? case3() : load_path(case3_file);
+    if (case3_file.empty()) g_open_ms = 0;  // built in memory, not read
+    row({"3-pca-r2", "3: 120k x 60, pca R2", "pca R2"}, c3, pca, std::min(runs, 3));
+  }
+  if (g_json)
+    std::printf("\n  ],\n  \"peakRssMb\": %.1f\n}\n", peak_rss_mb());
+  else
+    std::printf("\npeak resident memory: %.0f MB\n", peak_rss_mb());
   return 0;
 }

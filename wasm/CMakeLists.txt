@@ -12,6 +12,15 @@ add_library(gapless_bindings OBJECT bindings.cpp)
 target_link_libraries(gapless_bindings PUBLIC gapless_core)
 target_compile_options(gapless_bindings PRIVATE -fexceptions)
 
+# Wasm SIMD (-msimd128) for core and bindings: Eigen 3.4 has no wasm SIMD
+# backend, so only LLVM's autovectoriser uses it. Needs Node >= 16.4 and any
+# current browser. Measured with bench/web/run-speed.mjs (docs/speed.md).
+option(GAPLESS_WASM_SIMD "compile the core and bindings with -msimd128" OFF)
+if(GAPLESS_WASM_SIMD)
+  target_compile_options(gapless_core PRIVATE -msimd128)
+  target_compile_options(gapless_bindings PRIVATE -msimd128)
+endif()
+
 # Debian's emcc runs acorn-optimizer at -O2+ and needs Debian's node modules
 # on NODE_PATH (the machine's Node is not Debian's). Set for the link only.
 set(GAPLESS_EM_LINK_LAUNCHER ${CMAKE_COMMAND} -E env NODE_PATH=/usr/share/nodejs)

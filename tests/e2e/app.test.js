@@ -182,7 +182,8 @@ describe('dist/ served from a sub-path', () => {
         await b.page.click('.gap-row[data-marker="3"]');
         expect(await b.page.getAttribute('.gap-row[data-marker="3"]', 'aria-selected')).toBe('true');
 
-        expect(await b.page.inputValue('[data-testid=method-select]')).toBe('pca-r2');
+        expect(await b.page.inputValue('[data-testid=method-select]')).toBe('auto'); // the default
+        await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
         await b.page.click('[data-testid=fill-button]');
         const status = await waitForStatus(b.page, /filled$/);
         const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
@@ -306,6 +307,7 @@ describe('dist/ served from a sub-path', () => {
         expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(
           /^Opened OneLegBalancing_RKNE_deleted_last_50pct\.trc: 1 gap in 1 marker/,
         );
+        await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
         await b.page.waitForTimeout(300);
         const runs = [];
         for (let run = 0; run < 3; run++) {
@@ -470,6 +472,7 @@ describe('dist/ served from a sub-path', () => {
       const input = join(data, 'btk/Eb015pr.c3d');
       expect(await openFile(b.page, input)).toMatch(/^Opened Eb015pr\.c3d: 12 gaps/);
       expect(await b.page.textContent('#summary')).toMatch(/FormatC3D/);
+      await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
       await b.page.click('[data-testid=fill-button]');
       await waitForStatus(b.page, /filled$/);
       const [download] = await Promise.all([
@@ -535,6 +538,7 @@ describe('dist-single/gapless.html from file://', () => {
       expect(await b.page.isHidden('[data-testid=example-button]')).toBe(true);
       if (data) {
         await openFile(b.page, join(data, GAPPY_TRIAL));
+        await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
         await b.page.click('[data-testid=fill-button]');
         await waitForStatus(b.page, /filled$/);
         expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);

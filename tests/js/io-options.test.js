@@ -67,7 +67,7 @@ describe('names and report', () => {
 });
 
 describe('fill options', () => {
-  it('defaults to PCA R2', () => {
+  it('PCA R2 with its published parameters', () => {
     expect(buildFillOptions('pca-r2')).toEqual({
       method: 'pca',
       strategy: 'r2',
@@ -77,7 +77,9 @@ describe('fill options', () => {
       basis: 'reference',
       distalThreshold: 0.5,
     });
-    expect(buildFillOptions('nonsense').method).toBe('pca');
+    expect(buildFillOptions('nonsense').method).toBe('auto'); // the default
+    expect(buildFillOptions('local')).toEqual({ method: 'local' });
+    expect(buildFillOptions('blend')).toEqual({ method: 'blend' });
   });
 
   it('pca2013 carries the neighbour lists and weights', () => {

@@ -1,7 +1,13 @@
 // The worker protocol without a Worker: the handler with a fake engine, and
 // the page-side client over a fake worker that runs the same handler.
 import { describe, expect, it, vi } from 'vitest';
-import { CancelledError, GaplessClient, createHandler } from '../../web/src/protocol.js';
+import {
+  CancelledError,
+  EngineStoppedError,
+  GaplessClient,
+  createHandler,
+  isFatalError,
+} from '../../web/src/protocol.js';
 
 // 3 markers x 4 frames; marker 2 missing in frames 1..2.
 function fakeTrial() {
@@ -219,5 +225,103 @@ describe('GaplessClient (page side)', () => {
       terminate() {},
     }));
     await expect(client.ready).rejects.toThrow('worker failed: SyntaxError in worker.js');
+  });
+});
+
+describe('an engine that breaks or a worker that dies', () => {
+  it('the worker marks traps, aborts and out-of-memory errors fatal', async () => {
+    expect(isFatalError(new WebAssembly.RuntimeError('unreachable'))).toBe(true);
+    expect(isFatalError(new Error('Aborted(OOM)'))).toBe(true);
+    expect(isFatalError(new Error('out of memory (the trial is too large for this browser tab)'))).toBe(true);
+    expect(isFatalError(new RangeError('Array buffer allocation failed'))).toBe(true);
+    expect(isFatalError(new Error('line 3: the header ends early'))).toBe(false);
+    const engine = fakeEngine();
+    engine.fillOpened = () => {
+      throw new Error('out of memory (the trial is too large for this browser tab)');
+    };
+    const handle = createHandler(async () => engine);
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'open', name: 'a', bytes: bytes('PathFileType') }, post);
+    await handle({ id: 2, type: 'fill', options: {} }, post);
+    expect(sent.at(-1).msg).toEqual({
+      id: 2,
+      type: 'error',
+      message: 'out of memory (the trial is too large for this browser tab)',
+      fatal: true,
+    });
+  });
+
+  it('a fatal reply rejects with EngineStoppedError, replaces the worker, and the next fill works', async () => {
+    FakeWorker.instances = [];
+    let first = true;
+    const stopped = [];
+    const client = new GaplessClient(
+      () => {
+        const engine = fakeEngine();
+        if (first) {
+          first = false;
+          engine.fillOpened = () => {
+            throw new Error('out of memory (the trial is too large for this browser tab)');
+          };
+        }
+        return new FakeWorker(engine);
+      },
+      { onStopped: (e) => stopped.push(e) },
+    );
+    await client.open('a.trc', bytes('PathFileType'));
+    const error = await client.fill({}).catch((e) => e);
+    expect(error).toBeInstanceOf(EngineStoppedError);
+    expect(error.outOfMemory).toBe(true);
+    expect(error.message).toBe('out of memory (the trial is too large for this browser tab)');
+    expect(stopped).toEqual([error]);
+    expect(FakeWorker.instances.length).toBe(2);
+    expect(FakeWorker.instances[0].terminated).toBe(true);
+    // the fresh worker has no file: the page sends it again, then fills
+    await expect(client.fill({})).rejects.toThrow('no file is open');
+    await client.open('a.trc', bytes('PathFileType'));
+    expect((await client.fill({})).type).toBe('filled');
+    client.dispose();
+  });
+
+  it('a started worker that dies (onerror) mid-fill: the fill rejects, a fresh worker fills', async () => {
+    FakeWorker.instances = [];
+    let n = 0;
+    const stopped = [];
+    const client = new GaplessClient(() => new FakeWorker(fakeEngine(), { slowFill: n++ === 0 }), {
+      onStopped: (e) => stopped.push(e.message),
+    });
+    await client.ready;
+    await client.open('a.trc', bytes('PathFileType'));
+    const pending = client.fill({});
+    const dead = FakeWorker.instances[0];
+    dead.onerror({ message: 'Uncaught Error: simulated crash', preventDefault() {} });
+    const error = await pending.catch((e) => e);
+    expect(error).toBeInstanceOf(EngineStoppedError);
+    expect(error.message).toBe('Uncaught Error: simulated crash');
+    expect(error.outOfMemory).toBe(false);
+    expect(stopped).toEqual(['Uncaught Error: simulated crash']);
+    expect(dead.terminated).toBe(true);
+    // late events from the dead worker are ignored
+    dead.onerror({ message: 'again' });
+    expect(FakeWorker.instances.length).toBe(2);
+    await client.ready;
+    await client.open('a.trc', bytes('PathFileType'));
+    expect((await client.fill({})).report.filledCount).toBe(1);
+    client.dispose();
+  });
+
+  it('a worker that never started is not respawned (no restart loop)', async () => {
+    let created = 0;
+    const client = new GaplessClient(() => {
+      created++;
+      return {
+        postMessage() {
+          setTimeout(() => this.onerror?.({ message: 'SyntaxError in worker.js' }), 0);
+        },
+        terminate() {},
+      };
+    });
+    await expect(client.ready).rejects.toThrow('worker failed: SyntaxError in worker.js');
+    expect(created).toBe(1);
   });
 });

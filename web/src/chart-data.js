@@ -44,17 +44,21 @@ export function gapIntervals(gaps, marker, t) {
 // points are null (uPlot breaks the line there). The filled series also
 // carries the measured samples bordering each filled run so its line joins
 // the measured one instead of floating.
-export function markerSeries(originalXyz, filledXyz, numMarkers, numFrames, marker, t) {
+// With {typed: true} the columns are Float64Arrays, NaN where missing (for
+// a long trial that decimateColumns thins: no array of boxed numbers).
+export function markerSeries(originalXyz, filledXyz, numMarkers, numFrames, marker, t, { typed = false } = {}) {
   const kinds = sampleKinds(originalXyz, filledXyz, numMarkers, numFrames, marker);
   const source = filledXyz || originalXyz;
-  const out = [Array.from(t)];
+  const out = [typed ? t : Array.from(t)];
+  const none = typed ? NaN : null;
+  const column = () => (typed ? new Float64Array(numFrames) : new Array(numFrames));
   for (let axis = 0; axis < 3; axis++) {
-    const measured = new Array(numFrames).fill(null);
-    const filled = new Array(numFrames).fill(null);
+    const measured = column();
+    const filled = column();
     for (let f = 0; f < numFrames; f++) {
       const v = source[(f * numMarkers + marker) * 3 + axis];
-      if (kinds[f] === 1) measured[f] = v;
-      else if (kinds[f] === 2) filled[f] = v;
+      measured[f] = kinds[f] === 1 ? v : none;
+      filled[f] = kinds[f] === 2 ? v : none;
     }
     for (let f = 0; f < numFrames; f++) {
       if (kinds[f] !== 2) continue;
@@ -90,4 +94,81 @@ export function allSampleKinds(originalXyz, filledXyz, numMarkers, numFrames) {
     else if (filledXyz && Number.isFinite(filledXyz[p])) kinds[k] = 2;
   }
   return kinds;
+}
+
+// Display-only thinning of markerSeries() columns for a plot about
+// `maxBuckets` pixels wide: the frames are cut into buckets of
+// ceil(n / maxBuckets) frames, and also wherever any series starts or stops
+// being null or NaN (a gap's edge, a filled run's edge). Each piece keeps two points,
+// at its first and last frame, holding the min and the max of every series
+// over the piece in the order they occur; a single-frame piece keeps its
+// frame. So every bucket's min and max survive, every gap edge stays on its
+// exact frame and no line is drawn across a gap. Short series come back as
+// they are. -> {data, index} (index[i]: the frame behind point i; null when
+// nothing was thinned). The fill and the files never see this.
+export function decimateColumns(data, maxBuckets) {
+  const t = data[0];
+  const n = t.length;
+  const buckets = Math.max(1, Math.floor(maxBuckets));
+  if (n <= 2 * buckets) {
+    // uPlot breaks lines at null only: typed columns become arrays.
+    if (!data.slice(1).some((c) => ArrayBuffer.isView(c))) return { data, index: null };
+    return {
+      data: data.map((c, j) => (j === 0 ? Array.from(c) : Array.from(c, (v) => (Number.isNaN(v) ? null : v)))),
+      index: null,
+    };
+  }
+  const width = Math.ceil(n / buckets);
+  const columns = data.slice(1);
+  const out = data.map(() => []);
+  const index = [];
+  const missing = (v) => v == null || Number.isNaN(v);
+  const nullMask = (f) => {
+    let mask = 0;
+    for (let j = 0; j < columns.length; j++) if (missing(columns[j][f])) mask |= 1 << j;
+    return mask;
+  };
+  const push = (f, values) => {
+    index.push(f);
+    out[0].push(t[f]);
+    for (let j = 0; j < columns.length; j++) out[j + 1].push(values[j]);
+  };
+  const first = new Array(columns.length);
+  const second = new Array(columns.length);
+  let f = 0;
+  let mask = nullMask(0);
+  while (f < n) {
+    const end = Math.min(n, (Math.floor(f / width) + 1) * width);
+    let e = f + 1;
+    let nextMask = mask;
+    while (e < end && (nextMask = nullMask(e)) === mask) e++;
+    if (e === end && e < n) nextMask = nullMask(e);
+    if (e - f === 1) {
+      push(
+        f,
+        columns.map((c) => (missing(c[f]) ? null : c[f])),
+      );
+    } else {
+      for (let j = 0; j < columns.length; j++) {
+        if (mask & (1 << j)) {
+          first[j] = second[j] = null;
+          continue;
+        }
+        const c = columns[j];
+        let lo = f;
+        let hi = f;
+        for (let k = f + 1; k < e; k++) {
+          if (c[k] < c[lo]) lo = k;
+          if (c[k] > c[hi]) hi = k;
+        }
+        first[j] = c[Math.min(lo, hi)];
+        second[j] = c[Math.max(lo, hi)];
+      }
+      push(f, first);
+      push(e - 1, second);
+    }
+    f = e;
+    mask = nextMask;
+  }
+  return { data: out, index };
 }

@@ -1,16 +1,18 @@
 // X, Y and Z of the selected marker over time: three stacked uPlot charts
 // with a shared cursor, measured samples solid, filled samples dashed in the
 // fill colour, gaps shaded, and the viewer's current frame as a line. A click
-// or drag on a chart moves the viewer to that frame.
+// or drag on a chart moves the viewer to that frame. The frame line is an
+// element over the plot, moved by a transform: playing or scrubbing never
+// redraws the charts' canvases (a long trial's dense lines are slow to
+// rasterise without a GPU).
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
-import { frameAtTime } from './chart-data.js';
+import { decimateColumns, frameAtTime } from './chart-data.js';
 
 const AXES = ['X', 'Y', 'Z'];
 const MEASURED = '#6cc4ff';
 const FILLED = '#ffa229';
 const GAP = 'rgba(255, 96, 96, 0.14)';
-const NOW = 'rgba(255, 255, 255, 0.75)';
 
 export class MarkerCharts {
   constructor(container, { onFrame } = {}) {
@@ -30,12 +32,17 @@ export class MarkerCharts {
   }
 
   // data: markerSeries().data; intervals: gapIntervals(); label: marker name.
+  // A long trial is drawn from about one min/max pair per pixel column
+  // (decimateColumns); the full time axis stays for picking frames.
   setData({ data, intervals, label, units }) {
     this.clear();
     this.t = data[0];
     this.intervals = intervals;
     const width = Math.max(200, this.container.clientWidth || 600);
     const height = Math.max(70, Math.floor(((this.container.clientHeight || 270) - 6) / 3));
+    const pixels = Math.ceil(width * Math.min(2, globalThis.devicePixelRatio || 1));
+    const shown = decimateColumns(data, Math.max(512, pixels)).data;
+    this.shownPoints = shown[0].length;
     AXES.forEach((axis, a) => {
       const opts = {
         width,
@@ -70,13 +77,17 @@ export class MarkerCharts {
         ],
         hooks: {
           drawClear: [(u) => this.shadeGaps(u)],
-          draw: [(u) => this.drawNow(u)],
+          setSize: [(u) => this.placeNow(u)],
         },
       };
       const el = document.createElement('div');
       el.className = 'chart-row';
       this.container.appendChild(el);
-      const plot = new uPlot(opts, [data[0], data[1 + 2 * a], data[2 + 2 * a]], el);
+      const plot = new uPlot(opts, [shown[0], shown[1 + 2 * a], shown[2 + 2 * a]], el);
+      plot.nowLine = document.createElement('div');
+      plot.nowLine.className = 'chart-now';
+      plot.over.appendChild(plot.nowLine);
+      this.placeNow(plot);
       this.sync.sub(plot);
       this.attachScrub(plot);
       this.plots.push(plot);
@@ -97,18 +108,10 @@ export class MarkerCharts {
     ctx.restore();
   }
 
-  drawNow(u) {
-    if (!this.t.length) return;
-    const x = Math.round(u.valToPos(this.t[this.frame] ?? 0, 'x', true));
-    const { ctx, bbox } = u;
-    ctx.save();
-    ctx.strokeStyle = NOW;
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    ctx.moveTo(x + 0.5, bbox.top);
-    ctx.lineTo(x + 0.5, bbox.top + bbox.height);
-    ctx.stroke();
-    ctx.restore();
+  placeNow(u) {
+    if (!u.nowLine || !this.t.length) return;
+    const x = Math.round(u.valToPos(this.t[this.frame] ?? 0, 'x'));
+    u.nowLine.style.transform = `translateX(${Number.isFinite(x) ? x : -10}px)`;
   }
 
   // Pointer down/drag on the plot area picks the frame under the pointer.
@@ -128,10 +131,10 @@ export class MarkerCharts {
     });
   }
 
-  // From the viewer: redraw the "now" line (cheap: no data change).
+  // From the viewer: move the "now" line (no redraw).
   setFrame(frame) {
     this.frame = frame;
-    for (const p of this.plots) p.redraw(false, false);
+    for (const p of this.plots) this.placeNow(p);
   }
 
   resize() {

@@ -64,3 +64,25 @@ export function describeReadError(name, type, message) {
   const looks = type && !['trc', 'csv', 'text'].includes(type.kind) ? ` It looks like ${type.label}.` : '';
   return `Cannot read "${name}": ${message}${/[.!?]$/.test(message) ? '' : '.'}${looks}`;
 }
+
+// Formats recognised from their first bytes that are never marker data: the
+// page refuses them before the worker sees them (the core would only say
+// "not a text file", or take a PNG's "?P" for a C3D header).
+const WHAT_TO_DO = {
+  png: 'an image holds no marker positions',
+  jpeg: 'an image holds no marker positions',
+  pdf: 'a document holds no marker positions',
+  zip: 'unzip an archive and open the marker file inside; save a spreadsheet as CSV',
+  gzip: 'decompress it and open the marker file inside',
+  mat: 'in MATLAB, write the marker matrix as CSV (writematrix) or export the trial as TRC, and open that',
+};
+
+// null when the content may be a marker file, else the sentence to show.
+export function unsupportedFormatMessage(name, type) {
+  const advice = type && WHAT_TO_DO[type.kind];
+  if (!advice) return null;
+  return (
+    `Cannot read "${name}": it is not a marker file. It looks like ${type.label}. ` +
+    `Gapless reads TRC, C3D, CSV and TSV files; ${advice}.`
+  );
+}

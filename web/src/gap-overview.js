@@ -1,6 +1,45 @@
 // One row per marker across the trial's duration, its gaps drawn as marks
-// (red before a fill, orange once filled, red again where a gap stayed
-// unfilled). Clicking a row (or Enter on it) selects that marker.
+// (red before a fill). After a fill each mark takes the colour of its
+// expected error, the self-validation score of the method that filled it:
+// green under 2 mm, amber under 10 mm, red from 10 mm or not filled, grey
+// when filled without validation. Clicking a row (or Enter on it) selects
+// that marker.
+
+// Upper bounds (mm, exclusive) of the good and fair classes.
+export const ERROR_CLASSES = [
+  { key: 'good', label: '< 2 mm', below: 2 },
+  { key: 'fair', label: '2–10 mm', below: 10 },
+  { key: 'poor', label: '≥ 10 mm or not filled', below: Infinity },
+  { key: 'none', label: 'filled, not validated' },
+];
+
+// A reported gap's expected error: the mean error on simulated gaps of the
+// method that filled it, in mm; null when that method was not validated.
+export function expectedErrorMm(gap, mmPerUnit = 1) {
+  const score = (gap.expected || []).find(
+    (e) => e.method === gap.method && e.simulated > 0 && Number.isFinite(e.meanError),
+  );
+  return score ? { mean: score.meanError * mmPerUnit, max: score.maxError * mmPerUnit, score } : null;
+}
+
+// -> {key: 'good'|'fair'|'poor'|'none', mm (or null), text (for the tooltip)}
+export function classifyGap(gap, mmPerUnit = 1) {
+  if (!gap.filled) {
+    const reason = String(gap.reason || '').replace(/^\s*not filled:\s*/i, '') || 'unknown reason';
+    return { key: 'poor', mm: null, text: `not filled: ${reason}` };
+  }
+  const e = expectedErrorMm(gap, mmPerUnit);
+  if (!e) return { key: 'none', mm: null, text: `filled by ${gap.method}, not validated` };
+  const key = ERROR_CLASSES.find((c) => e.mean < c.below).key;
+  const n = e.score.simulated;
+  return {
+    key,
+    mm: e.mean,
+    text:
+      `filled by ${gap.method}, expected error ${e.mean.toFixed(2)} mm ` +
+      `(max ${e.max.toFixed(2)} mm; ${n} simulated gap${n === 1 ? '' : 's'} of ${e.score.length} frame${e.score.length === 1 ? '' : 's'})`,
+  };
+}
 
 export class GapOverview {
   constructor(container, { onSelect } = {}) {
@@ -51,6 +90,7 @@ export class GapOverview {
         mark.style.left = `${(100 * g.start) / numFrames}%`;
         mark.style.width = `max(2px, ${(100 * (g.end - g.start + 1)) / numFrames}%)`;
         mark.title = `${name}: frames ${g.start + 1}–${g.end + 1}`;
+        mark.dataset.title = mark.title;
         track.appendChild(mark);
         this.marks.set(`${g.marker}:${g.start}`, mark);
       }
@@ -64,14 +104,24 @@ export class GapOverview {
     this.container.appendChild(fragment);
   }
 
-  // After a fill: mark each reported gap filled or not.
-  setStatus(reportGaps) {
+  // After a fill: colour each reported gap by its expected error (see
+  // classifyGap); `mmPerUnit` converts the report's file units.
+  setStatus(reportGaps, { mmPerUnit = 1 } = {}) {
+    const counts = { good: 0, fair: 0, poor: 0, none: 0 };
     for (const g of reportGaps) {
       const mark = this.marks.get(`${g.marker}:${g.start}`);
       if (!mark) continue;
+      const c = classifyGap(g, mmPerUnit);
+      counts[c.key]++;
       mark.classList.toggle('filled', !!g.filled);
       mark.classList.toggle('unfilled', !g.filled);
+      for (const k of ERROR_CLASSES) mark.classList.toggle(`err-${k.key}`, k.key === c.key);
+      mark.dataset.error = c.key;
+      if (c.mm != null) mark.dataset.errorMm = String(c.mm);
+      else delete mark.dataset.errorMm;
+      mark.title = `${mark.dataset.title} · ${c.text}`;
     }
+    return counts;
   }
 
   setSelected(marker) {
@@ -90,4 +140,27 @@ export class GapOverview {
         box.scrollTop = top + row.offsetHeight - box.clientHeight;
     }
   }
+}
+
+// The colour key under the overview: one swatch per class, with how many
+// gaps fall in it (`counts` from setStatus); empty `counts` hides it.
+export function renderErrorLegend(container, counts) {
+  if (!counts) {
+    container.hidden = true;
+    container.replaceChildren();
+    return;
+  }
+  container.replaceChildren(
+    ...ERROR_CLASSES.map((c) => {
+      const item = document.createElement('span');
+      item.className = 'legend-item';
+      item.dataset.error = c.key;
+      const swatch = document.createElement('i');
+      swatch.className = `gap-swatch err-${c.key}`;
+      item.append(swatch, `${c.label} (${counts[c.key] || 0})`);
+      return item;
+    }),
+  );
+  container.title = 'Expected error of each gap: the mean error of its method on simulated gaps like it';
+  container.hidden = false;
 }

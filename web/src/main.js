@@ -1,16 +1,21 @@
 // The page: wires the worker client, viewer, charts, gap overview and the
 // controls together. All parsing and filling happens in the worker.
 import './styles.css';
-import { GaplessClient, CancelledError } from './protocol.js';
+import { GaplessClient, CancelledError, EngineStoppedError } from './protocol.js';
 import { createWorker } from './worker-factory.js';
 import { Viewer } from './viewer.js';
 import { MarkerCharts } from './charts.js';
-import { GapOverview } from './gap-overview.js';
+import { GapOverview, renderErrorLegend } from './gap-overview.js';
+import { ErrorPlot } from './error-plot.js';
+import { mmPerUnit } from './geometry.js';
 import { allSampleKinds, gapIntervals, markerSeries, timeAxis } from './chart-data.js';
-import { detectFileType, describeReadError } from './filetype.js';
-import { buildReport, downloadBlob, filledName, gapRows, installDropTarget, reportName } from './io.js';
+import { detectFileType, describeReadError, unsupportedFormatMessage } from './filetype.js';
+import { abandonedFillMessage, engineStoppedMessage, fileTooLargeMessage, readerNotesMessage } from './messages.js';
+import { buildReport, downloadBlob, filledName, gapRows, installDropTarget, readFileBytes, reportName } from './io.js';
 import { METHOD_CHOICES, buildFillOptions, parameterGroups, suggestNeighbours } from './options.js';
 import { EXAMPLES } from './examples.js';
+import { BatchPanel } from './batch-panel.js';
+import { isMarkerFileName, poolSize } from './batch.js';
 
 const $ = (id) => document.getElementById(id);
 const MIME = { trc: 'text/plain', csv: 'text/csv', tsv: 'text/tab-separated-values', c3d: 'application/octet-stream' };
@@ -55,9 +60,19 @@ const state = {
   playing: false,
   workerHasFile: false,
   busy: false,
+  opening: false, // a file is being read: the fill button stays off
+  abandoned: false, // the running fill was stopped because another file was opened
 };
 
-const client = new GaplessClient(createWorker);
+// A worker that dies or whose engine breaks is replaced by the client; the
+// new one has no file until the next fill sends it again.
+const client = new GaplessClient(createWorker, {
+  onStopped: (error) => {
+    state.workerHasFile = false;
+    showError(engineStoppedMessage(error, { fileOpen: !!state.trial }));
+    if (!state.busy) setStatus(state.trial ? 'The fill engine was restarted.' : 'Ready.');
+  },
+});
 let viewer = null;
 try {
   viewer = new Viewer(ui.canvas);
@@ -67,6 +82,7 @@ try {
 }
 const charts = new MarkerCharts(ui.chart, { onFrame: (f) => setFrame(f) });
 const overview = new GapOverview(ui.overview, { onSelect: (m) => selectMarker(m) });
+const errorPlot = new ErrorPlot($('error-plot'));
 
 // ---------- status / errors
 
@@ -76,14 +92,18 @@ function setStatus(text, fillMs) {
   else ui.status.dataset.fillMs = String(Math.round(fillMs * 10) / 10);
 }
 
-function showError(message) {
+// `notice`: not a failure, but something the user must know (same place,
+// calmer colour).
+function showError(message, { notice = false } = {}) {
   ui.error.textContent = message;
+  ui.error.classList.toggle('notice', notice);
   ui.error.hidden = false;
 }
 
 function clearError() {
   ui.error.hidden = true;
   ui.error.textContent = '';
+  ui.error.classList.remove('notice');
 }
 
 // ---------- method selector
@@ -94,7 +114,7 @@ for (const choice of METHOD_CHOICES) {
   opt.textContent = choice.label;
   ui.method.appendChild(opt);
 }
-ui.method.value = 'pca-r2';
+ui.method.value = 'auto';
 
 function showParameterGroups() {
   const groups = parameterGroups(ui.method.value);
@@ -150,28 +170,67 @@ ui.suggest.addEventListener('click', () => {
 // ---------- opening a file
 
 async function readFile(file) {
-  return new Uint8Array(await file.arrayBuffer());
+  return readFileBytes(file);
+}
+
+// Refused before reading (the size) or before the worker sees it (a format
+// that is never marker data): shows why and keeps the open trial.
+function refuseFile(name, message) {
+  showError(message);
+  setStatus(state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`);
+}
+
+// A File from the picker or a drop: its size is checked before its bytes
+// are read into memory.
+async function openPicked(file) {
+  const tooLarge = fileTooLargeMessage(file.name, file.size);
+  if (tooLarge) return refuseFile(file.name, tooLarge);
+  let bytes;
+  try {
+    bytes = await readFile(file);
+  } catch (e) {
+    return refuseFile(file.name, `Cannot read "${file.name}": the browser could not read it (${e.message}).`);
+  }
+  return openFile(file.name, bytes);
 }
 
 async function openFile(name, bytes) {
   clearError();
   stop();
-  // A fill still running belongs to the old file: stop it first.
-  if (state.busy) client.cancel();
+  const tooLarge = fileTooLargeMessage(name, bytes.length);
+  if (tooLarge) return refuseFile(name, tooLarge);
   const type = detectFileType(bytes, name);
+  const unsupported = unsupportedFormatMessage(name, type);
+  if (unsupported) return refuseFile(name, unsupported);
+  // A fill still running belongs to the old file: stop it first.
+  const abandoned = state.busy ? state.file.name : null;
+  if (abandoned) {
+    state.abandoned = true;
+    client.cancel();
+  }
   setStatus(`Reading ${name}…`);
+  state.opening = true;
   ui.fill.disabled = true;
   try {
     const reply = await client.open(name, bytes);
     state.file = { name, bytes, type };
     state.workerHasFile = true;
     showTrial(reply);
+    const notes = [abandoned && abandonedFillMessage(abandoned, name), readerNotesMessage(name, reply.trial.warnings)];
+    if (notes.some(Boolean)) showError(notes.filter(Boolean).join(' '), { notice: true });
   } catch (e) {
     if (e instanceof CancelledError) return;
     state.workerHasFile = false;
-    showError(describeReadError(name, type, e.message));
+    const message =
+      e instanceof EngineStoppedError
+        ? engineStoppedMessage(e, { fileOpen: !!state.trial })
+        : describeReadError(name, type, e.message);
+    const first = abandoned ? `${abandonedFillMessage(abandoned, name)} ` : '';
+    showError(first + message);
     setStatus(state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`);
     ui.fill.disabled = !state.trial;
+  } finally {
+    state.opening = false;
   }
 }
 
@@ -186,6 +245,7 @@ function showTrial(reply) {
   renderSummary();
   fillNeighbourPickers(trial.markers);
   overview.setTrial(trial.markers, trial.numFrames, trial.gaps);
+  renderValidation(null);
   renderGapTable(null);
   ui.upAxis.value = reply.upAxis;
   if (viewer) {
@@ -263,13 +323,31 @@ function selectMarker(marker) {
   renderCharts();
 }
 
+// A long trial's charts are built in a task of their own (after the
+// viewer's and the overview's), so opening it does not hold the page's
+// thread for all of it at once.
+const LONG_TRIAL_FRAMES = 20000;
+let chartsPending = 0;
 function renderCharts() {
+  const t = state.trial;
+  if (t && t.numFrames > LONG_TRIAL_FRAMES) {
+    if (!chartsPending) chartsPending = setTimeout(renderChartsNow, 0);
+    return;
+  }
+  renderChartsNow();
+}
+
+function renderChartsNow() {
+  clearTimeout(chartsPending);
+  chartsPending = 0;
   const t = state.trial;
   if (!t || state.selected < 0) {
     charts.clear();
     return;
   }
-  const { data } = markerSeries(t.xyz, state.filled?.xyz, t.markers.length, t.numFrames, state.selected, state.t);
+  const { data } = markerSeries(t.xyz, state.filled?.xyz, t.markers.length, t.numFrames, state.selected, state.t, {
+    typed: t.numFrames > LONG_TRIAL_FRAMES,
+  });
   charts.setData({
     data,
     intervals: gapIntervals(t.gaps, state.selected, state.t),
@@ -378,7 +456,12 @@ async function fill() {
     if (e instanceof CancelledError) {
       state.workerHasFile = false; // a fresh worker: it will be sent the file again
       ui.progress.value = 0;
-      setStatus('Fill cancelled.');
+      // Stopped for another file: openFile says so once that file is open.
+      if (!state.abandoned) setStatus('Fill cancelled.');
+    } else if (e instanceof EngineStoppedError) {
+      ui.progress.value = 0;
+      showError(engineStoppedMessage(e, { fileOpen: !!state.trial }));
+      setStatus(e.outOfMemory ? 'Fill failed: out of memory.' : 'Fill failed: the fill engine stopped.');
     } else {
       ui.progress.value = 0;
       showError(`Fill failed: ${e.message}`);
@@ -386,7 +469,8 @@ async function fill() {
     }
   } finally {
     state.busy = false;
-    ui.fill.disabled = !state.trial;
+    state.abandoned = false;
+    ui.fill.disabled = !state.trial || state.opening;
     ui.cancel.disabled = true;
   }
 }
@@ -396,7 +480,7 @@ function showFilled(reply, options) {
   state.filled = { ...reply, options };
   state.kinds = allSampleKinds(t.xyz, reply.xyz, t.markers.length, t.numFrames);
   viewer?.updateData(reply.xyz, state.kinds);
-  overview.setStatus(reply.report.gaps);
+  renderValidation(reply.report, options);
   renderGapTable(reply.report);
   renderCharts();
   ui.progress.max = 1;
@@ -412,6 +496,25 @@ function showFilled(reply, options) {
         ? `${took}${unfilledCount} of ${total} gaps not filled, ${filledCount} filled`
         : `${took}${filledCount} of ${total} gaps filled`;
   setStatus(text, reply.fillMs);
+}
+
+// Gap colours by expected error, their legend, and the expected error
+// against gap length, which exists only when the fill self-validated.
+function renderValidation(report, options) {
+  const panel = $('error-plot-panel');
+  if (!report) {
+    renderErrorLegend($('gap-legend'), null);
+    errorPlot.clear();
+    panel.hidden = true;
+    return;
+  }
+  const scale = mmPerUnit(state.trial.units);
+  renderErrorLegend($('gap-legend'), overview.setStatus(report.gaps, { mmPerUnit: scale }));
+  const validated = options.method === 'auto' || !!options.validate;
+  panel.hidden = !validated;
+  if (validated) {
+    if (!errorPlot.show(report.gaps, scale)) panel.hidden = true;
+  } else errorPlot.clear();
 }
 
 function renderGapTable(report) {
@@ -480,17 +583,39 @@ ui.report.addEventListener('click', () => {
 
 // ---------- file input, drop, example
 
+// ---------- batch: several files (or a folder) at once, in a pool of workers
+
+const batch = new BatchPanel(
+  {
+    panel: $('batch-panel'),
+    table: $('batch-table'),
+    status: $('batch-status'),
+    download: $('batch-download'),
+    cancel: $('batch-cancel'),
+    close: $('batch-close'),
+  },
+  {
+    createClient: () => new GaplessClient(createWorker),
+    workers: poolSize(navigator.hardwareConcurrency),
+    getOptions: currentOptions,
+    checkFile: fileTooLargeMessage,
+    onOpen: (entry) => openFile(entry.name, entry.bytes),
+  },
+);
+
 ui.fileInput.addEventListener('change', async () => {
-  const file = ui.fileInput.files[0];
-  if (!file) return;
-  await openFile(file.name, await readFile(file));
+  const files = Array.from(ui.fileInput.files);
+  if (!files.length) return;
   ui.fileInput.value = '';
+  if (files.length > 1) await batch.start(files.map((file) => ({ file, path: file.name })));
+  else await openPicked(files[0]);
 });
 
 installDropTarget(
   document,
-  async (file) => openFile(file.name, await readFile(file)),
+  (file) => openPicked(file),
   (on) => (ui.dropOverlay.hidden = !on),
+  { onFiles: (files) => batch.start(files), keep: isMarkerFileName },
 );
 
 if (EXAMPLES.length) {
@@ -511,7 +636,10 @@ if (EXAMPLES.length) {
   });
 }
 
-window.addEventListener('resize', () => charts.resize());
+window.addEventListener('resize', () => {
+  charts.resize();
+  errorPlot.resize();
+});
 
 client.ready.then(
   () => {
@@ -537,4 +665,6 @@ window.gapless = {
   get client() {
     return client;
   },
+  charts,
+  batch,
 };

@@ -2,14 +2,16 @@
 // bindings read (wasm/bindings.cpp read_options). Pure, tested in Vitest.
 
 export const METHOD_CHOICES = [
-  { value: 'pca-r2', label: 'PCA, strategy R2 (default)', method: 'pca', strategy: 'r2' },
+  { value: 'auto', label: 'Auto: best per gap, self-validated (default)', method: 'auto' },
+  { value: 'pca-r2', label: 'PCA, strategy R2 (Gløersen & Federolf 2016)', method: 'pca', strategy: 'r2' },
   { value: 'pca-r1', label: 'PCA, strategy R1', method: 'pca', strategy: 'r1' },
   { value: 'pca2013', label: 'PCA 2013 (Federolf), chosen neighbours', method: 'pca2013' },
   { value: 'linear', label: 'Linear interpolation', method: 'linear' },
   { value: 'spline', label: 'Cubic spline', method: 'spline' },
   { value: 'rigid', label: 'Rigid body (neighbour markers)', method: 'rigid' },
   { value: 'pattern', label: 'Pattern (a similar marker)', method: 'pattern' },
-  { value: 'auto', label: 'Auto: best per gap (self-validated)', method: 'auto' },
+  { value: 'local', label: 'Local PCA (in a segment frame)', method: 'local' },
+  { value: 'blend', label: 'Blend (mean of PCA and local PCA)', method: 'blend' },
 ];
 
 // Which parameter groups each choice shows ('validate': the optional

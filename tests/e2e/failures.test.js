@@ -1,0 +1,364 @@
+// The page's failure paths in Chromium (issue 7 items 3-4): each shows a
+// specific message in the error element and leaves the page usable (a file
+// opens and fills afterwards), and in none does a request leave the origin.
+import { mkdtempSync, readFileSync, rmSync, truncateSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { startServer } from '../../scripts/web/serve.mjs';
+import { GAPPY_TRIAL, dataDir, repoRoot } from '../../scripts/web/data.mjs';
+import { chromiumAvailable, launch, statusText, waitForStatus } from './browser.js';
+import { tinyPng, writeBigTrc, zipOf } from './synthetic.js';
+
+const data = dataDir();
+const withData = data ? it : it.skip;
+if (!data)
+  console.warn('e2e failures: SKIPPING the steps on real recordings: set GAPLESS_DATA or provide ../shared/data');
+
+const work = mkdtempSync(join(tmpdir(), 'gapless-failures-'));
+const BIG = join(work, 'big.trc');
+let server;
+let origin;
+
+beforeAll(async () => {
+  if (!chromiumAvailable()) throw new Error('/usr/bin/chromium is missing: apt-get install -y chromium');
+  server = await startServer({ root: join(repoRoot, 'dist'), prefix: '/lab/gapless/' });
+  origin = new URL(server.url).origin;
+  // 120 markers x 4000 frames (10 MB), 161 gaps in 60 markers: an auto fill
+  // of several seconds in wasm, with a progress message per marker.
+  writeBigTrc(BIG, 120, 4000);
+});
+
+afterAll(async () => {
+  await server?.close();
+  rmSync(work, { recursive: true, force: true });
+});
+
+// 5 frames, 2 markers, marker A missing in frame 3 (as in app.test.js).
+const TINY_TRC =
+  'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
+  '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
+  [0, 1, 2, 3, 4]
+    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
+    .join('\n') +
+  '\n';
+
+// Linear fills the big trial's interior gaps; 3 touch the first or last frame.
+const BIG_LINEAR = /^Fill took \d+ ms: 3 of 161 gaps not filled, 158 filled$/;
+
+const OUT_OF_MEMORY = 'out of memory (the trial is too large for this browser tab)';
+
+function foreignRequests(requests) {
+  return requests.filter((u) => !u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== origin);
+}
+
+// Counts File reads, to prove a refused file was never read into memory.
+const countReads = () => {
+  window.__reads = [];
+  const read = File.prototype.arrayBuffer;
+  File.prototype.arrayBuffer = function () {
+    window.__reads.push(this.name);
+    return read.call(this);
+  };
+};
+
+async function start() {
+  const b = await launch({ initScript: countReads });
+  await b.page.goto(server.url);
+  await waitForStatus(b.page, /^Ready/);
+  return b;
+}
+
+async function setFile(page, name, content) {
+  const file = typeof content === 'string' && content.startsWith('/') ? content : null;
+  if (file) await page.setInputFiles('[data-testid=file-input]', file);
+  else
+    await page.setInputFiles('[data-testid=file-input]', {
+      name,
+      mimeType: 'application/octet-stream',
+      buffer: Buffer.isBuffer(content) ? content : Buffer.from(content),
+    });
+}
+
+async function resetStatus(page) {
+  await page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = '…'));
+}
+
+async function openFile(page, name, content) {
+  await resetStatus(page);
+  await setFile(page, name, content);
+  return waitForStatus(page, /^(Opened|Could not open)/);
+}
+
+// The error element once it shows text matching `pattern`.
+async function errorMatching(page, pattern) {
+  await page.waitForFunction(
+    ([source, flags]) => {
+      const el = document.querySelector('[data-testid=error]');
+      return !el.hidden && new RegExp(source, flags).test(el.textContent);
+    },
+    [pattern.source, pattern.flags],
+    { timeout: 60000 },
+  );
+  expect(await page.isVisible('[data-testid=error]')).toBe(true);
+  return (await page.textContent('[data-testid=error]')).trim();
+}
+
+async function fill(page, method) {
+  await page.selectOption('[data-testid=method-select]', method);
+  await resetStatus(page);
+  await page.click('[data-testid=fill-button]');
+  return waitForStatus(page, /(filled|failed[.:].*)$/);
+}
+
+// Still usable: a small file opens (clearing the error) and fills.
+async function expectUsable(page) {
+  expect(await openFile(page, 'tiny.trc', TINY_TRC)).toMatch(/^Opened tiny\.trc: 1 gap in 1 marker/);
+  expect(await page.isHidden('[data-testid=error]')).toBe(true);
+  expect(await fill(page, 'linear')).toMatch(/1 of 1 gaps filled$/);
+  expect(await page.locator('[data-testid=gap-table] tbody tr').count()).toBe(1);
+}
+
+// Starts an auto fill of the big trial and resolves once progress shows it
+// is under way inside the worker.
+async function startLongFill(page) {
+  expect(await openFile(page, 'big.trc', BIG)).toMatch(/^Opened big\.trc: 161 gaps in 60 markers/);
+  await page.selectOption('[data-testid=method-select]', 'auto');
+  await page.click('[data-testid=fill-button]');
+  await waitForStatus(page, /^Filling… [1-9]\d*\/60 markers/, 60000);
+}
+
+describe('failure paths', () => {
+  it('an unreadable file: a truncated TRC names the line; the open trial stays', async () => {
+    const b = await start();
+    try {
+      // cut inside the header
+      const cut = TINY_TRC.slice(0, TINY_TRC.indexOf('Frame#') - 1);
+      expect(await openFile(b.page, 'cut.trc', cut)).toBe('Could not open cut.trc.');
+      expect(await errorMatching(b.page, /cut\.trc/)).toBe(
+        `Cannot read "cut.trc": line 4: the header ends early; a TRC needs the PathFileType line, ` +
+          `the header keys and values, and the 'Frame#' marker-name row.`,
+      );
+      expect(await b.page.isDisabled('[data-testid=fill-button]')).toBe(true);
+
+      // with a trial open, a bad file leaves it open and fillable
+      expect(await openFile(b.page, 'tiny.trc', TINY_TRC)).toMatch(/^Opened tiny\.trc/);
+      expect(await openFile(b.page, 'cut.trc', cut)).toBe('Could not open cut.trc; still showing tiny.trc.');
+      expect(await errorMatching(b.page, /line 4: the header ends early/)).toMatch(/^Cannot read "cut\.trc"/);
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
+      expect(await fill(b.page, 'linear')).toMatch(/1 of 1 gaps filled$/);
+
+      if (data) {
+        // a real recording cut mid-row: it opens, and the reader's note names the line
+        const real = readFileSync(join(data, GAPPY_TRIAL)).subarray(0, 20000);
+        expect(await openFile(b.page, 'cut-real.trc', real)).toMatch(/^Opened cut-real\.trc/);
+        const note = await errorMatching(b.page, /NumFrames/);
+        expect(note).toBe(
+          `Opened "cut-real.trc" with a note: line 3: NumFrames says '464' but the file has 126 data rows; using the rows.`,
+        );
+        expect(await b.page.$eval('[data-testid=error]', (el) => el.classList.contains('notice'))).toBe(true);
+      }
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('unsupported formats: a PNG, a ZIP and a MATLAB file say what they look like', async () => {
+    const b = await start();
+    try {
+      const mat = data
+        ? readFileSync(join(data, 'federolf2013/OneLegBalancing_18seconds_noGaps.mat'))
+        : Buffer.concat([Buffer.from('MATLAB 5.0 MAT-file, Platform: GLNXA64'.padEnd(116)), Buffer.alloc(12)]);
+      const cases = [
+        [
+          'photo.png',
+          tinyPng(),
+          'It looks like a PNG image. Gapless reads TRC, C3D, CSV and TSV files; an image holds no marker positions.',
+        ],
+        [
+          'trial.zip',
+          zipOf('trial.trc', TINY_TRC),
+          'It looks like a ZIP archive (or an Office document). Gapless reads TRC, C3D, CSV and TSV files; unzip an archive and open the marker file inside; save a spreadsheet as CSV.',
+        ],
+        [
+          'OneLegBalancing.mat',
+          mat,
+          'It looks like a MATLAB .mat file. Gapless reads TRC, C3D, CSV and TSV files; in MATLAB, write the marker matrix as CSV (writematrix) or export the trial as TRC, and open that.',
+        ],
+      ];
+      for (const [name, bytes, looks] of cases) {
+        expect(await openFile(b.page, name, bytes)).toBe(`Could not open ${name}.`);
+        const escaped = name.replace(/\./g, '\\.');
+        expect(await errorMatching(b.page, new RegExp(escaped))).toBe(
+          `Cannot read "${name}": it is not a marker file. ${looks}`,
+        );
+        expect(await b.page.isDisabled('[data-testid=fill-button]')).toBe(true);
+      }
+      await expectUsable(b.page);
+      // and with a trial open, a PNG keeps it
+      expect(await openFile(b.page, 'photo.png', tinyPng())).toBe('Could not open photo.png; still showing tiny.trc.');
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
+      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('a file over 200 MB is refused before it is read, saying the limit and why', async () => {
+    const huge = join(work, 'huge.trc');
+    writeFileSync(huge, '');
+    truncateSync(huge, 201 * 1024 * 1024); // sparse: no disk used
+    const b = await start();
+    try {
+      expect(await openFile(b.page, 'huge.trc', huge)).toBe('Could not open huge.trc.');
+      expect(await errorMatching(b.page, /huge\.trc/)).toBe(
+        `"huge.trc" is 201 MB, over the 200 MB limit. The fill runs in this tab's WebAssembly memory ` +
+          `(wasm32: 2–4 GB at most), which must hold the file, the parsed trial and the PCA's working copies. ` +
+          `Split the trial into shorter parts and fill each.`,
+      );
+      expect(await b.page.evaluate(() => window.__reads)).toEqual([]);
+      await expectUsable(b.page);
+      expect(await b.page.evaluate(() => window.__reads)).toEqual(['tiny.trc']);
+      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+      rmSync(huge, { force: true });
+    }
+  });
+
+  it('the worker crashes (an uncaught error inside it): the page says so, a fresh worker fills', async () => {
+    const b = await start();
+    try {
+      expect(await openFile(b.page, 'tiny.trc', TINY_TRC)).toMatch(/^Opened tiny\.trc/);
+      const [worker] = b.page.workers();
+      expect(worker).toBeTruthy();
+      await worker.evaluate(() => {
+        setTimeout(() => {
+          throw new Error('simulated crash');
+        }, 0);
+      });
+      const message = await errorMatching(b.page, /fill engine stopped/);
+      expect(message).toMatch(
+        /^The fill engine stopped: (Uncaught )?Error: simulated crash\. A fresh one was started and your file is still open; you can fill again\.$/,
+      );
+      expect(await statusText(b.page)).toBe('The fill engine was restarted.');
+      expect(await b.page.evaluate(() => window.gapless.client.restarts)).toBe(1);
+      // the file is sent to the new worker and filled
+      expect(await fill(b.page, 'linear')).toMatch(/1 of 1 gaps filled$/);
+      expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
+
+      // an error event while a fill runs: the fill fails with the message, then works again
+      await startLongFill(b.page);
+      await b.page.evaluate(() =>
+        window.gapless.client.worker.dispatchEvent(new ErrorEvent('error', { message: 'simulated crash mid-fill' })),
+      );
+      expect(await waitForStatus(b.page, /^Fill failed/)).toBe('Fill failed: the fill engine stopped.');
+      expect(await errorMatching(b.page, /mid-fill/)).toBe(
+        'The fill engine stopped: simulated crash mid-fill. A fresh one was started and your file is still open; you can fill again.',
+      );
+      expect(await b.page.evaluate(() => window.gapless.client.restarts)).toBe(2);
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
+      expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests)).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('out of memory in the worker (wasm memory refuses to grow): the message, a restart, a fill after', async () => {
+    const b = await start();
+    try {
+      expect(await openFile(b.page, 'big.trc', BIG)).toMatch(/^Opened big\.trc/);
+      // What a tab that cannot give more memory does: WebAssembly.Memory.grow
+      // fails, malloc returns null, the core's allocation throws bad_alloc
+      // and the bindings answer "out of memory".
+      const [worker] = b.page.workers();
+      await worker.evaluate(() => {
+        WebAssembly.Memory.prototype.grow = function () {
+          throw new RangeError('WebAssembly.Memory.grow(): Maximum memory size exceeded');
+        };
+      });
+      expect(await fill(b.page, 'auto')).toBe('Fill failed: out of memory.');
+      expect(await errorMatching(b.page, /out of memory/)).toBe(
+        `The fill engine stopped: ${OUT_OF_MEMORY}. It was restarted to free its memory and your file is still open. ` +
+          'Try a single method instead of auto, or a shorter part of the trial.',
+      );
+      expect(await b.page.evaluate(() => window.gapless.client.restarts)).toBe(1);
+      // the fresh worker (unpatched memory) is given the file again and fills it
+      expect(await fill(b.page, 'linear')).toMatch(BIG_LINEAR);
+      expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
+      expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBeGreaterThan(100);
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests)).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('Cancel during a long fill stops it at once; the next fill works', async () => {
+    const b = await start();
+    try {
+      await startLongFill(b.page);
+      expect(await b.page.isEnabled('[data-testid=cancel-button]')).toBe(true);
+      const t0 = Date.now();
+      await b.page.click('[data-testid=cancel-button]');
+      expect(await waitForStatus(b.page, /^Fill cancelled\.$/, 10000)).toBe('Fill cancelled.');
+      const cancelMs = Date.now() - t0;
+      expect(cancelMs).toBeLessThan(2000);
+      expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
+      expect(await b.page.$eval('[data-testid=progress]', (p) => p.value)).toBe(0);
+      expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(0);
+      expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
+      // the same trial, again, with a quick method: a fresh worker is sent the file
+      expect(await fill(b.page, 'linear')).toMatch(BIG_LINEAR);
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('a second file dropped during a fill: the fill is abandoned, the new file shown, a message says so', async () => {
+    const b = await start();
+    try {
+      await startLongFill(b.page);
+      await resetStatus(b.page);
+      await b.page.evaluate((text) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([text], 'dropped.trc', { type: 'text/plain' }));
+        const target = document.querySelector('.stage');
+        for (const type of ['dragenter', 'dragover', 'drop']) {
+          target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+        }
+      }, TINY_TRC);
+      expect(await waitForStatus(b.page, /^(Opened|Could not|Fill)/, 20000)).toMatch(
+        /^Opened dropped\.trc: 1 gap in 1 marker/,
+      );
+      expect(await errorMatching(b.page, /was stopped/)).toBe(
+        'The fill of "big.trc" was stopped because "dropped.trc" was opened; nothing from it was kept.',
+      );
+      expect(await b.page.textContent('#summary')).toMatch(/Filedropped\.trc/);
+      expect(await b.page.locator('.gap-row').count()).toBe(2);
+      expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(0);
+      expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
+      // no late reply of the abandoned fill changes anything
+      await b.page.waitForTimeout(500);
+      expect(await statusText(b.page)).toMatch(/^Opened dropped\.trc/);
+      expect(await fill(b.page, 'linear')).toMatch(/1 of 1 gaps filled$/);
+      expect(await b.page.textContent('[data-testid=gap-table] tbody tr td:first-child')).toBe('A');
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+});

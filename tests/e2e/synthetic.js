@@ -1,0 +1,71 @@
+// Trials made at test time for the failure-path tests: a big one (many
+// markers, many gaps) whose auto fill runs long enough to be interrupted,
+// and small non-marker files (a PNG, a ZIP) built byte by byte.
+import { writeFileSync } from 'node:fs';
+import { crc32, deflateSync } from 'node:zlib';
+import { zipSync } from 'fflate';
+
+// A tab TRC of `markers` x `frames` at 100 Hz, mm. Markers move together
+// (a few shared sinusoids), so PCA has structure to use; every even marker
+// has 40-frame gaps every 1500 frames. Written to `path`; returns its size.
+export function writeBigTrc(path, markers = 120, frames = 8000) {
+  const names = Array.from({ length: markers }, (_, i) => `M${i + 1}`);
+  const lines = [
+    'PathFileType\t4\t(X/Y/Z)\tbig.trc',
+    'DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames',
+    `100\t100\t${frames}\t${markers}\tmm\t100\t1\t${frames}`,
+    ['Frame#', 'Time', ...names.flatMap((n) => [n, '', ''])].join('\t'),
+    ['', '', ...names.flatMap((_, i) => [`X${i + 1}`, `Y${i + 1}`, `Z${i + 1}`])].join('\t'),
+    '',
+  ];
+  for (let f = 0; f < frames; f++) {
+    const t = f / 100;
+    const row = [f + 1, t.toFixed(2)];
+    for (let m = 0; m < markers; m++) {
+      if (m % 2 === 0 && (f + 97 * m) % 1500 < 40) {
+        row.push('', '', '');
+        continue;
+      }
+      const s = m % 5;
+      const k = Math.floor(m / 5);
+      const a = Math.sin(Math.PI * t + s) * 100;
+      const b = Math.cos(0.6 * Math.PI * t + k) * 80;
+      row.push((a + 10 * m).toFixed(2), (b + 5 * s).toFixed(2), (1000 + a * 0.3 + b * 0.2 + 20 * k).toFixed(2));
+    }
+    lines.push(row.join('\t'));
+  }
+  const text = lines.join('\n') + '\n';
+  writeFileSync(path, text);
+  return text.length;
+}
+
+function chunk(type, data) {
+  const head = Buffer.alloc(8);
+  head.writeUInt32BE(data.length, 0);
+  head.write(type, 4, 'latin1');
+  const crc = Buffer.alloc(4);
+  crc.writeUInt32BE(crc32(Buffer.concat([Buffer.from(type, 'latin1'), data])), 0);
+  return Buffer.concat([head, data, crc]);
+}
+
+// A valid 2 x 2 RGB PNG.
+export function tinyPng() {
+  const ihdr = Buffer.alloc(13);
+  ihdr.writeUInt32BE(2, 0);
+  ihdr.writeUInt32BE(2, 4);
+  ihdr[8] = 8; // bit depth
+  ihdr[9] = 2; // RGB
+  const rows = Buffer.from([0, 255, 0, 0, 0, 255, 0, 0, 0, 0, 255, 255, 255, 255]);
+  return Buffer.concat([
+    Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]),
+    chunk('IHDR', ihdr),
+    chunk('IDAT', deflateSync(rows)),
+    chunk('IEND', Buffer.alloc(0)),
+  ]);
+}
+
+// A ZIP archive holding `name` with `text` (what a user gets from a download
+// of zipped lab data).
+export function zipOf(name, text) {
+  return Buffer.from(zipSync({ [name]: new TextEncoder().encode(text) }));
+}

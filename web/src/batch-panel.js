@@ -1,0 +1,203 @@
+// The batch panel: one row per file with its status while the pool works,
+// the timing once it is done, and "Download all (zip)". Hidden until a batch
+// starts. The scheduling, names, summary and zip are batch.js's.
+import { batchFiles, createEntries, runBatch, statusText, zipFiles } from './batch.js';
+import { downloadBlob, readFileBytes } from './io.js';
+
+const seconds = (ms) => `${(ms / 1000).toFixed(2)} s`;
+
+export class BatchPanel {
+  // el: {panel, table, status, download, cancel, close}. createClient(lane)
+  // -> a GaplessClient; workers: pool size; getOptions() -> fill options
+  // (read when a batch starts); checkFile(name, size) -> null or why the
+  // file is refused before it is read; onOpen(entry) when a row is clicked.
+  constructor(el, { createClient, workers, getOptions, checkFile = () => null, onOpen = () => {} }) {
+    this.el = el;
+    this.createClient = createClient;
+    this.workers = workers;
+    this.getOptions = getOptions;
+    this.checkFile = checkFile;
+    this.onOpen = onOpen;
+    this.entries = [];
+    this.rows = [];
+    this.options = null;
+    this.summary = null;
+    this.abort = null;
+    this.running = false;
+    el.download.addEventListener('click', () => this.download());
+    el.cancel.addEventListener('click', () => this.abort?.abort());
+    el.close.addEventListener('click', () => {
+      if (this.running) return;
+      el.panel.hidden = true;
+      this.entries = [];
+      this.rows = [];
+      el.table.tBodies[0].replaceChildren();
+    });
+    el.table.addEventListener('click', (e) => {
+      const tr = e.target.closest('tr[data-index]');
+      const entry = tr && this.entries[Number(tr.dataset.index)];
+      if (entry && entry.bytes) this.onOpen(entry);
+    });
+  }
+
+  setStatus(text) {
+    this.el.status.textContent = text;
+  }
+
+  // files: [{file, path}] or a promise of it (a folder being walked).
+  async start(files) {
+    this.el.panel.hidden = false;
+    if (this.running) {
+      this.setStatus('A batch is running: cancel it before starting another.');
+      return null;
+    }
+    this.running = true;
+    const { table, download, cancel } = this.el;
+    table.dataset.state = 'reading';
+    for (const key of ['totalMs', 'fillSumMs', 'wallSumMs', 'workers', 'done', 'failed']) delete table.dataset[key];
+    download.disabled = true;
+    this.summary = null;
+    try {
+      this.setStatus('Reading the dropped files…');
+      const list = await files;
+      this.entries = createEntries(
+        list.map(({ file, path }) => ({
+          name: file.name,
+          path: path || file.name,
+          load: () => readFileBytes(file),
+        })),
+      );
+      this.entries.forEach((entry, i) => {
+        const refused = this.checkFile(list[i].file.name, list[i].file.size);
+        if (refused) {
+          entry.status = 'failed';
+          entry.message = refused;
+        }
+      });
+      this.renderRows();
+      table.dataset.files = String(this.entries.length);
+      if (!this.entries.length) {
+        this.setStatus('No marker files (TRC, C3D, CSV, TSV) in what was dropped.');
+        table.dataset.state = 'done';
+        return null;
+      }
+      this.options = this.getOptions();
+      this.abort = new AbortController();
+      cancel.disabled = false;
+      table.dataset.state = 'running';
+      const workers = Math.min(this.workers, this.entries.length);
+      this.setStatus(`Filling ${this.entries.length} files with ${workers} worker${workers === 1 ? '' : 's'}…`);
+      const summary = await runBatch(this.entries, {
+        createClient: this.createClient,
+        workers: this.workers,
+        options: this.options,
+        onUpdate: (entry) => this.queueRow(entry),
+        signal: this.abort.signal,
+      });
+      this.finish(summary);
+      return summary;
+    } catch (e) {
+      this.setStatus(`The batch stopped: ${e.message}`);
+      table.dataset.state = 'failed';
+      return null;
+    } finally {
+      this.running = false;
+      cancel.disabled = true;
+      this.abort = null;
+    }
+  }
+
+  finish(summary) {
+    const { table, download } = this.el;
+    cancelAnimationFrame(this.frameRequest);
+    this.flushRows();
+    this.summary = summary;
+    const failed = this.entries.filter((e) => e.status === 'failed').length;
+    const parts = [`${summary.done} of ${this.entries.length} files filled`];
+    if (failed) parts.push(`${failed} failed`);
+    if (summary.cancelled) parts.push(`${summary.cancelled} cancelled`);
+    this.setStatus(
+      `${parts.join(', ')} · ${summary.workers} worker${summary.workers === 1 ? '' : 's'} · ` +
+        `wall time ${seconds(summary.totalMs)} · sum of fill times ${seconds(summary.fillSumMs)}`,
+    );
+    Object.assign(table.dataset, {
+      state: summary.cancelled ? 'cancelled' : 'done',
+      totalMs: String(Math.round(summary.totalMs * 10) / 10),
+      fillSumMs: String(Math.round(summary.fillSumMs * 10) / 10),
+      wallSumMs: String(Math.round(summary.wallSumMs * 10) / 10),
+      workers: String(summary.workers),
+      done: String(summary.done),
+      failed: String(failed),
+    });
+    download.disabled = summary.done === 0;
+  }
+
+  // Progress comes once per marker: rows are redrawn at most once a frame,
+  // so the page's thread stays out of the workers' way.
+  queueRow(entry) {
+    this.dirty ||= new Set();
+    this.dirty.add(entry);
+    if (this.frameRequest) return;
+    this.frameRequest = requestAnimationFrame(() => this.flushRows());
+  }
+
+  flushRows() {
+    this.frameRequest = 0;
+    const dirty = this.dirty || new Set();
+    this.dirty = null;
+    for (const entry of dirty) this.renderRow(entry);
+  }
+
+  renderRows() {
+    const tbody = this.el.table.tBodies[0];
+    this.rows = this.entries.map((entry) => {
+      const tr = document.createElement('tr');
+      tr.dataset.index = String(entry.index);
+      tr.tabIndex = 0;
+      tr.title = 'Open this file in the viewer (once it has been read)';
+      for (let k = 0; k < 6; k++) tr.appendChild(document.createElement('td'));
+      tr.cells[0].textContent = entry.path;
+      tr.cells[1].className = 'status';
+      return tr;
+    });
+    tbody.replaceChildren(...this.rows);
+    for (const entry of this.entries) this.renderRow(entry);
+  }
+
+  renderRow(entry) {
+    const tr = this.rows[entry.index];
+    if (!tr) return;
+    const t = entry.trial;
+    tr.dataset.status = entry.status;
+    tr.className = entry.status === 'done' ? 'ok' : entry.status === 'failed' ? 'bad' : '';
+    const cells = [
+      entry.path,
+      statusText(entry),
+      t ? t.markers.length : '',
+      t ? t.numFrames : '',
+      t ? t.gaps.length : '',
+      entry.fillMs == null ? '' : Math.round(entry.fillMs),
+    ];
+    cells.forEach((v, k) => {
+      const s = String(v);
+      if (tr.cells[k].textContent !== s) tr.cells[k].textContent = s;
+    });
+  }
+
+  async download() {
+    if (!this.entries.some((e) => e.status === 'done') || this.running) return;
+    const { download } = this.el;
+    download.disabled = true;
+    const before = this.el.status.textContent;
+    this.setStatus('Making the zip…');
+    try {
+      const zip = await zipFiles(batchFiles(this.entries, this.options));
+      downloadBlob(zip, 'gapless_batch.zip', 'application/zip');
+      this.setStatus(before);
+    } catch (e) {
+      this.setStatus(`The zip could not be made: ${e.message}`);
+    } finally {
+      download.disabled = false;
+    }
+  }
+}
