@@ -1,0 +1,31 @@
+# Fuzz targets (libFuzzer; Debian clang). Built by scripts/fuzz.sh, not by the
+# main build:  CXX=clang++ cmake -S fuzz -B build-fuzz
+cmake_minimum_required(VERSION 3.20)
+project(gapless_fuzz CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): CXX=clang++")
+endif()
+set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+# The readers and writers only: the fills are not on the input path.
+set(CORE ${CMAKE_CURRENT_SOURCE_DIR}/../core)
+file(GLOB IO_SOURCES ${CORE}/*_reader.cpp ${CORE}/*_writer.cpp ${CORE}/c3d_format.cpp
+     ${CORE}/csv_layout.cpp ${CORE}/io.cpp ${CORE}/reader_util.cpp ${CORE}/row_writer.cpp
+     ${CORE}/text_util.cpp ${CORE}/trial.cpp ${CORE}/gaps.cpp)
+add_library(gapless_io_fuzz STATIC ${IO_SOURCES})
+target_include_directories(gapless_io_fuzz PUBLIC ${CORE})
+target_compile_options(gapless_io_fuzz PRIVATE -O1 -g -fsanitize=fuzzer-no-link ${SAN})
+set(ID_trc 1)
+set(ID_csv 2)
+set(ID_qualisys 3)
+set(ID_motive 4)
+set(ID_c3d 5)
+set(ID_any 0)
+foreach(reader trc csv qualisys motive c3d any)
+  add_executable(fuzz_${reader} fuzz_reader.cpp)
+  target_compile_definitions(fuzz_${reader} PRIVATE GAPLESS_FUZZ_READER_ID=${ID_${reader}})
+  target_compile_options(fuzz_${reader} PRIVATE -O1 -g -fsanitize=fuzzer ${SAN})
+  target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer ${SAN})
+  target_link_libraries(fuzz_${reader} PRIVATE gapless_io_fuzz)
+endforeach()
