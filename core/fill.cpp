@@ -81,13 +81,13 @@ GapResult result_for(const Gap& gap, Method method, const std::string& reason) {
   return r;
 }
 
-// Typical frame-to-frame step of each marker: the median over consecutive
-// measured frames.
-std::vector<double> typical_steps(const Trial& t) {
+// Typical frame-to-frame step of each gapped marker: the median over
+// consecutive measured frames (NaN for the others: only gaps need it).
+std::vector<double> typical_steps(const Trial& t, const std::vector<int>& gapped) {
   const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
   std::vector<double> out(markers, kNaN);
   const int stride = std::max(1, frames / 20000);
-  for (int m = 0; m < markers; ++m) {
+  for (int m : gapped) {
     std::vector<double> steps;
     for (int f = 1; f < frames; f += stride) {
       if (t.missing(f, m) || t.missing(f - 1, m)) continue;
@@ -107,10 +107,12 @@ struct Range {
   double lo[3], hi[3];
 };
 
-std::vector<Range> measured_ranges(const Trial& t) {
+std::vector<Range> measured_ranges(const Trial& t, const std::vector<int>& gapped) {
   const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
   std::vector<Range> out(markers);
-  for (int m = 0; m < markers; ++m) {
+  for (Range& r : out)
+    for (int a = 0; a < 3; ++a) r.lo[a] = kNaN, r.hi[a] = kNaN;
+  for (int m : gapped) {
     Range& r = out[m];
     for (int a = 0; a < 3; ++a) r.lo[a] = kNaN, r.hi[a] = kNaN;
     for (int f = 0; f < frames; ++f) {
@@ -256,8 +258,6 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   FillReport report;
   const std::vector<Gap> gaps = find_gaps(trial);
   if (gaps.empty()) return report;
-  const std::vector<double> typical = typical_steps(trial);
-  const std::vector<Range> ranges = measured_ranges(trial);
   const Method method = options.method;
   const bool needs_stats = method == Method::Rigid || method == Method::Pattern ||
                            method == Method::Local || method == Method::Blend ||
@@ -266,6 +266,8 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   for (const Gap& g : gaps)
     if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
   const DonorStats stats = needs_stats ? donor_stats(trial, gapped) : DonorStats{};
+  const std::vector<double> typical = typical_steps(trial, gapped);
+  const std::vector<Range> ranges = measured_ranges(trial, gapped);
 
   std::vector<std::vector<MethodScore>> scores;
   if (options.validate && method != Method::Auto && method != Method::Pca2013 &&
