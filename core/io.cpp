@@ -35,12 +35,19 @@ Result<Trial> read_trial(std::string_view bytes) {
     return read_c3d(bytes);
   std::string_view text = bytes;
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  // Known containers that are not marker files: say what they are.
+  if (text.substr(0, 6) == "MATLAB")
+    return make_error("byte 1: a MATLAB .mat file, not a marker file; export the trial from "
+                      "MATLAB as TRC, C3D or CSV (e.g. writematrix) and open that");
+  if (text.substr(0, 4) == "PK\x03\x04")
+    return make_error("byte 1: a ZIP archive (or an Office document), not a marker file; unzip it, "
+                      "or save a spreadsheet as CSV");
   std::size_t offset = 0;
   if (looks_binary(bytes, &offset)) {
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[offset]));
     return make_error("not a text file: byte " + std::to_string(offset + 1) + " is " + hex +
-                      " (expected a TRC or CSV file)");
+                      " (expected a TRC, C3D, CSV or TSV file)");
   }
   if (text.substr(0, 12) == "PathFileType") return read_trc(bytes);
   // QTM 2.0.0+ puts FILE_VERSION before NO_OF_FRAMES.

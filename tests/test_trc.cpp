@@ -241,7 +241,7 @@ TEST(TrcErrors, BinaryAndC3d) {
             "header, byte 1: the parameter section (block 2, byte 513) starts past the end of "
             "the file (512 bytes)");
   EXPECT_EQ(error_of(std::string("PathFileType\0\x01", 14)),
-            "not a text file: byte 13 is 0x00 (expected a TRC or CSV file)");
+            "not a text file: byte 13 is 0x00 (expected a TRC, C3D, CSV or TSV file)");
 }
 
 TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingEmpty) {
