@@ -4,15 +4,21 @@
 #   bash scripts/fuzz.sh                 30 s per reader (what the test command runs)
 #   bash scripts/fuzz.sh --seconds 600
 #   bash scripts/fuzz.sh --runs 1000000  a fixed number of executions per reader
+#   --readers trc,csv   only these targets (trc csv qualisys motive c3d any)
+#   --max-len N         largest input in bytes (default 16384; 65536 for c3d, any)
 # Fails on any finding (crash, sanitizer report, broken invariant, timeout,
 # memory over 2 GB); the reproducer is left in build-fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=(-max_total_time=30)
+readers="trc csv qualisys motive c3d any"
+text_len=16384
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) limit=(-max_total_time="$2"); shift 2 ;;
     --runs) limit=(-runs="$2"); shift 2 ;;
+    --readers) readers="${2//,/ }"; shift 2 ;;
+    --max-len) text_len="$2"; shift 2 ;;
     *) echo "fuzz: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -42,7 +48,7 @@ seeds() {  # seeds for one reader: files of its format (the 'any' target gets al
         name="$dir/$(basename "$(dirname "$f")")_$(basename "$f")"
         case "$f" in
           *.c3d) head -c 65536 "$f" >"$name" ;;
-          *) head -c 16384 "$f" >"$name" ;;
+          *) head -c "$text_len" "$f" >"$name" ;;
         esac
       done < <(find "$root" -type f -name "$p" -print0)
     done
@@ -50,14 +56,14 @@ seeds() {  # seeds for one reader: files of its format (the 'any' target gets al
 }
 
 status=0
-for reader in trc csv qualisys motive c3d any; do
+for reader in $readers; do
   corpus="build-fuzz/corpus-$reader"
   seed="build-fuzz/seed-$reader"
   rm -rf "$seed"
   seeds "$reader" "$seed"
   mkdir -p "$corpus"
   log="build-fuzz/fuzz-$reader.log"
-  max_len=16384
+  max_len=$text_len
   case "$reader" in c3d|any) max_len=65536 ;; esac
   if (cd build-fuzz && ./fuzz_"$reader" "${limit[@]}" -max_len=$max_len -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="artifact-$reader-" -print_final_stats=1 "corpus-$reader" "seed-$reader") \
