@@ -286,23 +286,17 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial, const st
         if (ok) gap_mean[k] = s / g.length(), gap_max[k] = mx;
       };
       if (method == Method::Blend) {
+        // The mean of the kept pca and local fills, written into the punched
+        // gaps and scored like any fill.
         const auto p = kept.find(Method::Pca), l = kept.find(Method::Local);
-        for (size_t k = 0; k < sim.size() && p != kept.end() && l != kept.end(); ++k) {
-          const Gap& g = sim[k];
-          double s = 0, mx = 0;
-          bool ok = true;
-          for (int f = g.start; f <= g.end; ++f) {
-            const size_t i = offset[k] + (f - g.start);
-            double e2 = 0;
-            for (int a = 0; a < 3; ++a) {
-              const double d = 0.5 * (p->second[i * 3 + a] + l->second[i * 3 + a]) - truth[i * 3 + a];
-              e2 += d * d;
+        if (p != kept.end() && l != kept.end()) {
+          for (size_t k = 0; k < sim.size(); ++k)
+            for (int f = sim[k].start; f <= sim[k].end; ++f) {
+              const size_t i = offset[k] + (f - sim[k].start);
+              for (int a = 0; a < 3; ++a)
+                w.at(f, m, a) = 0.5 * (p->second[i * 3 + a] + l->second[i * 3 + a]);
             }
-            const double e = std::sqrt(e2);
-            ok = ok && std::isfinite(e);
-            s += e, mx = std::max(mx, e);
-          }
-          if (ok) gap_mean[k] = s / g.length(), gap_max[k] = mx;
+          for (size_t k = 0; k < sim.size(); ++k) score(k);
         }
       } else if (method == Method::Pca) {
         apply_method(method, w, w, all, opt, stats);

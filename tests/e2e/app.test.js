@@ -21,7 +21,7 @@ import {
   repoRoot,
   numericRows,
 } from '../../scripts/web/data.mjs';
-import { canvasCoverage, chromiumAvailable, launch, statusText, waitForStatus } from './browser.js';
+import { canvasCoverage, chromiumAvailable, foreignRequests, launch, statusText, waitForStatus } from './browser.js';
 
 const dist = join(repoRoot, 'dist');
 const single = join(repoRoot, 'dist-single', 'gapless.html');
@@ -80,14 +80,6 @@ function cliFill(inputPath, extraArgs = []) {
   const ms = performance.now() - t0;
   if (r.status !== 0 && r.status !== 3) throw new Error(`gapless fill failed (${r.status}): ${r.stderr}`);
   return { text: readFileSync(out, 'utf8'), ms };
-}
-
-function foreignRequests(requests, allowedOrigin) {
-  return requests.filter((u) => {
-    if (u.startsWith('data:') || u.startsWith('blob:')) return false;
-    if (allowedOrigin === 'file') return !u.startsWith('file:');
-    return new URL(u).origin !== allowedOrigin;
-  });
 }
 
 async function openFile(page, path, name) {

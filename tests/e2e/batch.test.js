@@ -20,7 +20,7 @@ import { strFromU8, unzipSync } from 'fflate';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
 import { cliPath, compareTables, dataDir, numericRows, repoRoot } from '../../scripts/web/data.mjs';
-import { canvasCoverage, chromiumAvailable, launch, waitForStatus } from './browser.js';
+import { canvasCoverage, chromiumAvailable, foreignRequests, launch, waitForStatus } from './browser.js';
 
 const dist = join(repoRoot, 'dist');
 const data = dataDir();
@@ -75,10 +75,6 @@ const watch = () => {
     window.__longTasks = null;
   }
 };
-
-function foreignRequests(requests, origin) {
-  return requests.filter((u) => !u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== origin);
-}
 
 // Every TRC, CSV and C3D under the data folder, sorted by path.
 function dataFiles(dir) {

@@ -87,3 +87,14 @@ export async function waitForStatus(page, regex, timeout = 120000) {
   );
   return statusText(page);
 }
+
+// The requests (URLs) that left `allowedOrigin`: an origin such as
+// "http://127.0.0.1:8080", or 'file' for a page opened from the disk. data:
+// and blob: URLs never leave the page.
+export function foreignRequests(requests, allowedOrigin) {
+  return requests.filter((u) => {
+    if (u.startsWith('data:') || u.startsWith('blob:')) return false;
+    if (allowedOrigin === 'file') return !u.startsWith('file:');
+    return new URL(u).origin !== allowedOrigin;
+  });
+}

@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
 import { GAPPY_TRIAL, dataDir, repoRoot } from '../../scripts/web/data.mjs';
-import { chromiumAvailable, launch, statusText, waitForStatus } from './browser.js';
+import { chromiumAvailable, foreignRequests, launch, statusText, waitForStatus } from './browser.js';
 import { tinyPng, writeBigTrc, zipOf } from './synthetic.js';
 
 const data = dataDir();
@@ -47,10 +47,6 @@ const TINY_TRC =
 const BIG_LINEAR = /^Fill took \d+ ms: 3 of 161 gaps not filled, 158 filled$/;
 
 const OUT_OF_MEMORY = 'out of memory (the trial is too large for this browser tab)';
-
-function foreignRequests(requests) {
-  return requests.filter((u) => !u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== origin);
-}
 
 // Counts File reads, to prove a refused file was never read into memory.
 const countReads = () => {
@@ -159,7 +155,7 @@ describe('failure paths', () => {
         expect(await b.page.$eval('[data-testid=error]', (el) => el.classList.contains('notice'))).toBe(true);
       }
       await expectUsable(b.page);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();
@@ -201,7 +197,7 @@ describe('failure paths', () => {
       // and with a trial open, a PNG keeps it
       expect(await openFile(b.page, 'photo.png', tinyPng())).toBe('Could not open photo.png; still showing tiny.trc.');
       expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();
@@ -223,7 +219,7 @@ describe('failure paths', () => {
       expect(await b.page.evaluate(() => window.__reads)).toEqual([]);
       await expectUsable(b.page);
       expect(await b.page.evaluate(() => window.__reads)).toEqual(['tiny.trc']);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();
@@ -265,7 +261,7 @@ describe('failure paths', () => {
       expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
       expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
       await expectUsable(b.page);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
     } finally {
       await b.close();
     }
@@ -295,7 +291,7 @@ describe('failure paths', () => {
       expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
       expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBeGreaterThan(100);
       await expectUsable(b.page);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
     } finally {
       await b.close();
     }
@@ -319,7 +315,7 @@ describe('failure paths', () => {
       // the same trial, again, with a quick method: a fresh worker is sent the file
       expect(await fill(b.page, 'linear')).toMatch(BIG_LINEAR);
       await expectUsable(b.page);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();
@@ -355,7 +351,7 @@ describe('failure paths', () => {
       expect(await fill(b.page, 'linear')).toMatch(/1 of 1 gaps filled$/);
       expect(await b.page.textContent('[data-testid=gap-table] tbody tr td:first-child')).toBe('A');
       await expectUsable(b.page);
-      expect(foreignRequests(b.requests)).toEqual([]);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();
