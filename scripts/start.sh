@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# The page is served on $PORT (default 8080) at the end: a busy port is said
+# now, in one line, not after the whole build.
+node scripts/web/check-port.mjs
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
@@ -18,5 +21,7 @@ fi
 if [ -f package.json ]; then
   npm run build:wasm
   npm run build
-  exec npm run serve
+  # node directly, not `npm run serve`: a port that became busy meanwhile is
+  # serve.mjs's one line, without npm's lifecycle error lines after it.
+  GAPLESS_SERVE_COMMAND="bash scripts/start.sh" exec node scripts/web/serve.mjs
 fi

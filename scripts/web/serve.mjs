@@ -9,6 +9,7 @@ import { extname, join, normalize, resolve, sep } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { fileURLToPath } from 'node:url';
 import { repoRoot } from './data.mjs';
+import { DEFAULT_PORT, badPortMessage, parsePort, portMessage } from './check-port.mjs';
 
 const TYPES = {
   '.html': 'text/html; charset=utf-8',
@@ -93,12 +94,27 @@ export async function startServer({
 }
 
 if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.url)) {
-  const port = Number(process.env.PORT || 8080);
+  // What to suggest running instead (start.sh says its own name).
+  const command = process.env.GAPLESS_SERVE_COMMAND || 'npm run serve';
+  const raw = process.env.PORT || String(DEFAULT_PORT);
+  const port = parsePort(raw);
+  if (port === null) {
+    console.error(badPortMessage('serve', raw, command));
+    process.exit(1);
+  }
   const root = process.env.GAPLESS_DIST || join(repoRoot, 'dist');
   if (!existsSync(join(root, 'index.html'))) {
     console.error(`serve: ${root}/index.html is missing; build first: npm run build:wasm && npm run build`);
     process.exit(1);
   }
-  const s = await startServer({ root, port, prefix: process.env.GAPLESS_PREFIX || '/' });
+  let s;
+  try {
+    s = await startServer({ root, port, prefix: process.env.GAPLESS_PREFIX || '/' });
+  } catch (e) {
+    // A busy port (or one this user may not open) is one line, not a stack trace.
+    if (!e || !e.code) throw e;
+    console.error(await portMessage('serve', port, e.code, command));
+    process.exit(1);
+  }
   console.log(`Gapless is served at ${s.url}  (dist: ${root}; Ctrl+C to stop)`);
 }
