@@ -16,7 +16,16 @@ function run(cmd, args) {
 }
 
 run('emcmake', ['cmake', '-S', '.', '-B', buildDir, '-DCMAKE_BUILD_TYPE=Release']);
-run('cmake', ['--build', buildDir, '--parallel', jobs, '--target', 'wasm_gapless', 'wasm_gapless_single', 'wasm_gapless_debug']);
+run('cmake', [
+  '--build',
+  buildDir,
+  '--parallel',
+  jobs,
+  '--target',
+  'wasm_gapless',
+  'wasm_gapless_single',
+  'wasm_gapless_debug',
+]);
 
 const out = join(repoRoot, 'web', 'generated');
 mkdirSync(out, { recursive: true });
