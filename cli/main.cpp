@@ -1,13 +1,17 @@
 // gapless: the command-line tool over the core (info, fill, evaluate).
 // Exit codes: 0 ok, 1 bad input (unreadable or malformed file, write failure),
 // 2 bad usage or options, 3 fill finished but some gaps were left unfilled.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "evaluate.h"
+#include "files.h"
 #include "fill.h"
 #include "gaps.h"
 #include "io.h"
@@ -167,30 +172,13 @@ FillOptions fill_options(const Args& a, Method default_method) {
   return o;
 }
 
-// The CLI reads a whole file into memory and keeps the trial plus the PCA's
-// working copies beside it: about 3 x the file's size at peak (a 216 MB CSV
-// of 120 000 frames x 60 markers peaks at 432 MB). Files past this limit are
-// refused before anything is read. (The page's limit is 200 MB: wasm32.)
-constexpr double kMaxInputBytes = 2048.0 * 1048576.0;
-
 bool read_input(const std::string& path, Trial* trial, int* code) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && static_cast<double>(st.st_size) > kMaxInputBytes) {
-    *code = fail(kBadInput, path + ": the file is " +
-                                std::to_string(static_cast<long long>(st.st_size / 1048576)) +
-                                " MB, over the 2048 MB limit of the command-line tool (it holds "
-                                "the file, the parsed trial and the fill's working copies in "
-                                "memory); split the trial into shorter parts");
+  std::string bytes, error;
+  if (!cli::read_input_bytes(path, &bytes, &error)) {
+    *code = fail(kBadInput, error);
     return false;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *code = fail(kBadInput, path + ": cannot open file");
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  Result<Trial> r = read_trial(ss.str());
+  Result<Trial> r = read_trial(bytes);
   if (!r) {
     *code = fail(kBadInput, path + ": " + r.error());
     return false;
@@ -198,32 +186,6 @@ bool read_input(const std::string& path, Trial* trial, int* code) {
   *trial = std::move(*r);
   for (const std::string& w : trial->warnings)
     std::cerr << "gapless: warning: " << path << ": " << w << "\n";
-  return true;
-}
-
-// Writes to a temporary file beside `path`, then renames it over `path`, so a
-// failed run never leaves a half-written file over a good one.
-bool write_atomically(const std::string& path, const std::string& data, std::string* error) {
-  const std::string tmp = path + ".gapless-tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      *error = path + ": cannot write (" + tmp + ")";
-      return false;
-    }
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      *error = path + ": write failed";
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    *error = path + ": cannot replace file";
-    return false;
-  }
   return true;
 }
 
@@ -380,6 +342,73 @@ struct FileSummary {
   std::string units, error;
 };
 
+const char* format_label(Format f) {
+  switch (f) {
+    case Format::Trc:
+      return "TRC";
+    case Format::Csv:
+      return "CSV";
+    case Format::C3d:
+      return "C3D";
+    case Format::Qualisys:
+      return "Qualisys TSV";
+    case Format::Motive:
+      return "Motive CSV";
+  }
+  return "?";
+}
+
+// The format to write `out` in. An output with the input's own extension, or
+// one no format is known by, keeps the input's format (extensions lie: a CSV
+// named .c3d is written back as the CSV it is); .trc, .c3d, .csv and .tsv
+// otherwise name the format, and the trial is converted, with a note of what
+// the target cannot hold.
+Format output_format(const std::string& in, const std::string& out, const Trial& t,
+                     std::string* note) {
+  const Format source = t.source.format;
+  const std::string ext = cli::extension_of(out);
+  if (ext == cli::extension_of(in)) return source;
+  Format target = source;
+  if (ext == "trc")
+    target = Format::Trc;
+  else if (ext == "c3d")
+    target = Format::C3d;
+  else if (ext == "csv")
+    target = source == Format::Motive ? Format::Motive : Format::Csv;
+  else if (ext == "tsv")
+    target = Format::Qualisys;
+  if (target == source) return source;
+  std::string lost;
+  if (source == Format::C3d)
+    lost =
+        "; only the marker trajectories are written: the C3D's analog channels, force plates, "
+        "events, computed model outputs and parameters are not (write a .c3d to keep them)";
+  else if (source == Format::Motive)
+    lost = "; Motive's rigid-body and bone columns are not written";
+  else if (source == Format::Qualisys)
+    lost = "; only the markers' X, Y, Z are written (QTM's header keys and other columns are not)";
+  *note = "writing " + std::string(format_label(target)) + " as the name " + cli::base_name(out) +
+          " asks, converted from the input's " + format_label(source) + lost;
+  return target;
+}
+
+Result<std::string> write_as(const Trial& t, Format f) {
+  if (f == t.source.format) return write_trial(t);
+  switch (f) {
+    case Format::Trc:
+      return write_trc(t);
+    case Format::Csv:
+      return write_csv(t);
+    case Format::C3d:
+      return write_c3d(t);
+    case Format::Qualisys:
+      return write_qualisys(t);
+    case Format::Motive:
+      return write_motive(t);
+  }
+  return make_error("unknown format");
+}
+
 // Reads, fills and writes one file; returns the exit code for it.
 int fill_one(const std::string& in, const std::string& out, const std::string& report_path,
              const FillOptions& opt, bool print, FileSummary* sum) {
@@ -399,15 +428,23 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
   }
   for (const std::string& w : r->warnings)
     std::cerr << "gapless: warning: " << in << ": " << w << "\n";
-  Result<std::string> text = write_trial(t);
+  std::string note;
+  const Format format = output_format(in, out, t, &note);
+  if (!note.empty()) std::cerr << "gapless: warning: " << out << ": " << note << "\n";
+  Result<std::string> text = write_as(t, format);
   if (!text) {
     sum->error = text.error();
     return fail(kBadInput, in + ": " + text.error());
   }
   std::string error;
-  if (!write_atomically(out, *text, &error)) return fail(kBadInput, error);
-  if (!report_path.empty() && !write_atomically(report_path, report_json(t, *r, opt), &error))
+  if (!cli::write_output(out, *text, &error)) {
+    sum->error = error;
     return fail(kBadInput, error);
+  }
+  if (!report_path.empty() && !cli::write_output(report_path, report_json(t, *r, opt), &error)) {
+    sum->error = error;
+    return fail(kBadInput, error);
+  }
   if (print) print_summary(t, *r);
   sum->gaps = r->gaps.size();
   sum->filled = r->filled_count();
@@ -421,9 +458,60 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
   return r->unfilled_count() > 0 ? kUnfilled : kOk;
 }
 
-std::string base_name(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
+// A path the command would write, and what it is for (in messages).
+struct Output {
+  std::string role, path;
+};
+
+// Every output against every input and every other output, before anything
+// is written: a fill never overwrites a recording, and a report never
+// overwrites a fill. Returns the refusal, or "" when all paths are distinct.
+std::string path_conflict(const std::vector<std::string>& inputs,
+                          const std::vector<Output>& outputs) {
+  std::vector<cli::FileId> in_ids, out_ids;
+  for (const std::string& p : inputs) in_ids.push_back(cli::identify(p));
+  for (const Output& o : outputs) out_ids.push_back(cli::identify(o.path));
+  for (size_t k = 0; k < outputs.size(); ++k) {
+    for (size_t i = 0; i < inputs.size(); ++i)
+      if (cli::same_file(out_ids[k], in_ids[i]))
+        return outputs[k].role + " " + outputs[k].path + " is the input " + inputs[i] +
+               ": refusing to overwrite a recording (name another output)";
+    for (size_t j = 0; j < k; ++j)
+      if (cli::same_file(out_ids[k], out_ids[j]))
+        return outputs[k].role + " " + outputs[k].path + " is the same file as " + outputs[j].role +
+               " " + outputs[j].path + ": one would overwrite the other";
+  }
+  return "";
+}
+
+// summary.csv of a batch folder. A second batch into the same folder updates
+// it: its files' rows replace their old rows and other files' rows stay, so
+// the summary lists every file filled into the folder. The update holds a lock
+// on the folder, so batches running at once do not lose each other's rows.
+bool write_summary(const std::string& dir, const std::string& header,
+                   const std::vector<std::pair<std::string, std::string>>& rows,
+                   std::string* error) {
+  const int lock = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (lock >= 0) ::flock(lock, LOCK_EX);
+  const std::string path = dir + "/summary.csv";
+  std::string old, ignored;
+  std::ostringstream csv;
+  csv << header;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+      cli::read_input_bytes(path, &old, &ignored) && old.rfind(header, 0) == 0) {
+    std::istringstream lines(old.substr(header.size()));
+    std::string line;
+    while (std::getline(lines, line)) {
+      bool replaced = false;
+      for (const auto& row : rows) replaced |= line.rfind(row.first + ",", 0) == 0;
+      if (!replaced && !line.empty()) csv << line << "\n";
+    }
+  }
+  for (const auto& row : rows) csv << row.second;
+  const bool ok = cli::write_output(path, csv.str(), error);
+  if (lock >= 0) ::close(lock);  // releases the lock
+  return ok;
 }
 
 int cmd_fill(int argc, char** argv) {
@@ -435,29 +523,42 @@ int cmd_fill(int argc, char** argv) {
   if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
   const FillOptions opt = fill_options(a, Method::Auto);
   if (a.positional.size() == 1) {
+    std::vector<Output> outputs = {{"-o", a.get("-o")}};
+    if (a.has("--report")) outputs.push_back({"--report", a.get("--report")});
+    const std::string conflict = path_conflict(a.positional, outputs);
+    if (!conflict.empty()) return fail(kUsage, conflict);
     FileSummary sum;
     return fill_one(a.positional[0], a.get("-o"), a.get("--report"), opt, true, &sum);
   }
   // Batch: -o (and --report) name folders; each output keeps its input's
   // file name; summary.csv lists every file.
   const std::string dir = a.get("-o"), report_dir = a.get("--report");
+  std::vector<Output> outputs;
+  for (const std::string& in : a.positional) {
+    const std::string name = cli::base_name(in);
+    for (const std::string& other : a.positional)
+      if (&other != &in && cli::base_name(other) == name)
+        return fail(kUsage, "two inputs are named " + name + ": outputs would collide");
+    outputs.push_back({"-o", dir + "/" + name});
+    if (!report_dir.empty()) outputs.push_back({"--report", report_dir + "/" + name + ".json"});
+  }
+  outputs.push_back({"the summary", dir + "/summary.csv"});
+  const std::string conflict = path_conflict(a.positional, outputs);
+  if (!conflict.empty()) return fail(kUsage, conflict);
   for (const std::string& d : {dir, report_dir}) {
     if (d.empty()) continue;
     struct stat st;
     if (stat(d.c_str(), &st) != 0 && mkdir(d.c_str(), 0755) != 0)
-      return fail(kBadInput, d + ": cannot create folder");
+      return fail(kBadInput, d + ": cannot create folder (" + std::strerror(errno) + ")");
     if (stat(d.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
       return fail(kUsage, d + ": with several inputs, -o and --report name folders");
   }
   int worst = kOk;
-  std::ostringstream csv;
-  csv << "file,markers,gaps,filled,not_filled,expected_error,units,error\n";
+  const std::string header = "file,markers,gaps,filled,not_filled,expected_error,units,error\n";
+  std::vector<std::pair<std::string, std::string>> rows;
   for (const std::string& in : a.positional) {
     FileSummary sum;
-    const std::string name = base_name(in);
-    for (const std::string& other : a.positional)
-      if (&other != &in && base_name(other) == name)
-        return fail(kUsage, "two inputs are named " + name + ": outputs would collide");
+    const std::string name = cli::base_name(in);
     const int code =
         fill_one(in, dir + "/" + name, report_dir.empty() ? "" : report_dir + "/" + name + ".json",
                  opt, false, &sum);
@@ -470,13 +571,18 @@ int cmd_fill(int argc, char** argv) {
                 sum.error.empty() ? "" : sum.error.c_str());
     std::string error = sum.error;
     for (char& c : error)
-      if (c == '"') c = '\'';
-    csv << json_string(name).substr(0) << "," << sum.markers << "," << sum.gaps << "," << sum.filled
-        << "," << sum.unfilled << "," << json_number(sum.expected) << "," << sum.units << ",\""
-        << error << "\"\n";
+      if (c == '"')
+        c = '\'';
+      else if (c == '\n' || c == '\r')
+        c = ' ';
+    std::ostringstream row;
+    row << json_string(name) << "," << sum.markers << "," << sum.gaps << "," << sum.filled << ","
+        << sum.unfilled << "," << json_number(sum.expected) << "," << sum.units << ",\"" << error
+        << "\"\n";
+    rows.push_back({json_string(name), row.str()});
   }
   std::string error;
-  if (!write_atomically(dir + "/summary.csv", csv.str(), &error)) return fail(kBadInput, error);
+  if (!write_summary(dir, header, rows, &error)) return fail(kBadInput, error);
   std::printf("summary written to %s/summary.csv\n", dir.c_str());
   return worst;
 }

@@ -1,0 +1,271 @@
+#include "files.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace gapless::cli {
+
+namespace {
+
+std::string reason(int err) {
+  switch (err) {
+    case ELOOP:
+      return "too many levels of symbolic links (a symlink loop?)";
+    case ENOENT:
+      return "no such file";
+    case ENOTDIR:
+      return "a part of the path is not a folder";
+    case EACCES:
+    case EPERM:
+      return "permission denied";
+    case ENOSPC:
+      return "no space left on the disk";
+    case EDQUOT:
+      return "the disk quota is exceeded";
+    case EROFS:
+      return "the disk is read-only";
+    case EISDIR:
+      return "it is a folder";
+    case ENAMETOOLONG:
+      return "the name is too long";
+    default:
+      return std::strerror(err);
+  }
+}
+
+std::string mb(double bytes) { return std::to_string(static_cast<long long>(bytes / 1048576)); }
+
+std::string too_big(const std::string& path, double bytes) {
+  return path + ": the file is " + mb(bytes) +
+         " MB, over the 2048 MB limit of the command-line tool (it holds the file, the parsed "
+         "trial and the fill's working copies in memory); split the trial into shorter parts";
+}
+
+// Binary bytes in the first chunk that cannot start a C3D (whose byte 2 is
+// 0x50): no text reader will take the rest, so there is no point reading it.
+bool hopeless_start(const std::string& b) {
+  if (b.size() >= 2 && static_cast<unsigned char>(b[1]) == 0x50) return false;
+  const std::size_t n = b.size() < 65536 ? b.size() : 65536;
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(b[i]);
+    if (c == 0 || (c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\f' && c != '\v'))
+      return true;
+  }
+  return false;
+}
+
+bool write_all(int fd, const std::string& data, int* err) {
+  std::size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      *err = errno;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return s;
+}
+
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+}  // namespace
+
+std::string base_name(const std::string& path) {
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/') p.pop_back();
+  const std::size_t slash = p.find_last_of('/');
+  return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+std::string extension_of(const std::string& path) {
+  const std::string name = base_name(path);
+  const std::size_t dot = name.find_last_of('.');
+  if (dot == std::string::npos || dot == 0) return "";
+  return lower(name.substr(dot + 1));
+}
+
+bool read_input_bytes(const std::string& path, std::string* bytes, std::string* error,
+                      int fifo_wait_seconds) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    *error = path + ": cannot open (" + reason(errno) + ")";
+    return false;
+  }
+  if (S_ISDIR(st.st_mode)) {
+    *error = path +
+             ": is a folder, not a marker file (to fill every file in it, name them: "
+             "gapless fill FOLDER/*.c3d -o OUTFOLDER)";
+    return false;
+  }
+  const bool regular = S_ISREG(st.st_mode);
+  if (regular && static_cast<double>(st.st_size) > kMaxInputBytes) {
+    *error = too_big(path, static_cast<double>(st.st_size));
+    return false;
+  }
+  // O_NONBLOCK so that opening a FIFO with no writer does not hang here.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    *error = path + ": cannot open (" + reason(errno) + ")";
+    return false;
+  }
+  if (S_ISFIFO(st.st_mode)) {
+    pollfd p{fd, POLLIN, 0};
+    int ready = 0;
+    do ready = ::poll(&p, 1, fifo_wait_seconds * 1000);
+    while (ready < 0 && errno == EINTR);
+    if (ready == 0) {
+      ::close(fd);
+      *error = path + ": a named pipe (FIFO) that nothing wrote to in " +
+               std::to_string(fifo_wait_seconds) + " s; start the program that writes it first";
+      return false;
+    }
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  bytes->clear();
+  if (regular) bytes->reserve(static_cast<std::size_t>(st.st_size));
+  constexpr std::size_t kChunk = 1 << 20;
+  bool sniffed = regular;  // a regular file's size is already bounded
+  for (;;) {
+    const std::size_t old = bytes->size();
+    bytes->resize(old + kChunk);
+    const ssize_t n = ::read(fd, &(*bytes)[old], kChunk);
+    if (n < 0) {
+      const int err = errno;
+      bytes->resize(old);
+      if (err == EINTR) continue;
+      ::close(fd);
+      *error = path + ": read failed (" + reason(err) + ")";
+      return false;
+    }
+    bytes->resize(old + static_cast<std::size_t>(n));
+    if (n == 0) break;
+    if (!sniffed && bytes->size() >= 65536) {
+      sniffed = true;
+      if (hopeless_start(*bytes)) {
+        bytes->resize(65536);  // enough for the reader to say what it is
+        break;
+      }
+    }
+    if (static_cast<double>(bytes->size()) > kMaxInputBytes) {
+      ::close(fd);
+      *error = path + ": more than 2048 MB arrived from this stream, over the limit of the " +
+               "command-line tool; stopped reading (split the trial into shorter parts)";
+      bytes->clear();
+      return false;
+    }
+  }
+  ::close(fd);
+  return true;
+}
+
+FileId identify(const std::string& path) {
+  FileId id;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    id.exists = true;
+    id.device = st.st_dev;
+    id.inode = st.st_ino;
+  }
+  char buf[PATH_MAX];
+  const std::string folder = folder_of(path);
+  if (::realpath(folder.c_str(), buf) != nullptr) {
+    id.normalized = std::string(buf) + "/" + base_name(path);
+  } else {
+    id.normalized = path;
+  }
+  return id;
+}
+
+bool same_file(const FileId& a, const FileId& b) {
+  if (a.exists && b.exists) return a.device == b.device && a.inode == b.inode;
+  return lower(a.normalized) == lower(b.normalized);
+}
+
+bool write_output(const std::string& path, const std::string& data, std::string* error) {
+  struct stat st {};
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {
+    // Not a file to replace: write through. A FIFO with no reader would
+    // block forever, so it is opened without blocking first.
+    const int fd = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+      *error =
+          path + ": cannot write (" +
+          (errno == ENXIO ? std::string("a named pipe (FIFO) with no reader") : reason(errno)) +
+          ")";
+      return false;
+    }
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    int err = 0;
+    const bool ok = write_all(fd, data, &err);
+    ::close(fd);
+    if (!ok) *error = path + ": write failed (" + reason(err) + ")";
+    return ok;
+  }
+  if (exists && !S_ISREG(st.st_mode)) {
+    *error = path + (S_ISDIR(st.st_mode)
+                         ? std::string(": is a folder; name an output file (or give several "
+                                       "inputs to write into a folder)")
+                         : std::string(": is not a regular file (a block device or socket); "
+                                       "refusing to write over it"));
+    return false;
+  }
+  // Through a symlink, the file it points to is replaced, not the link.
+  std::string target = path;
+  char resolved[PATH_MAX];
+  if (exists && ::realpath(path.c_str(), resolved) != nullptr) target = resolved;
+  std::string tmpl = folder_of(target) + "/." + base_name(target) + ".gapless-XXXXXX";
+  const int fd = ::mkstemp(&tmpl[0]);
+  if (fd < 0) {
+    *error = path + ": cannot write a temporary file in " + folder_of(target) + " (" +
+             reason(errno) + ")";
+    return false;
+  }
+  mode_t mode = 0;
+  if (exists) {
+    mode = st.st_mode & 07777;
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    mode = 0666 & ~mask;
+  }
+  ::fchmod(fd, mode);
+  int err = 0;
+  bool ok = write_all(fd, data, &err);
+  if (ok && ::fsync(fd) != 0) ok = false, err = errno;
+  if (::close(fd) != 0 && ok) ok = false, err = errno;
+  if (!ok) {
+    ::unlink(tmpl.c_str());
+    *error = path + ": write failed (" + reason(err) + "); the previous file, if any, is unchanged";
+    return false;
+  }
+  if (::rename(tmpl.c_str(), target.c_str()) != 0) {
+    err = errno;
+    ::unlink(tmpl.c_str());
+    *error = path + ": cannot replace the file (" + reason(err) + ")";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace gapless::cli

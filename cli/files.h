@@ -1,0 +1,47 @@
+// The command line's contact with the file system: reading inputs of any
+// kind (regular files, pipes, FIFOs, devices) within a size limit, telling
+// whether two paths are the same file, and writing outputs without ever
+// leaving a half-written file or replacing something that is not a file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gapless::cli {
+
+/// \brief Inputs larger than this are refused (regular files before reading,
+/// streams once this much has arrived).
+constexpr double kMaxInputBytes = 2048.0 * 1048576.0;
+
+/// \brief Reads the whole input at `path`. A stream that starts with binary
+/// bytes that are not a C3D is read no further than its first 64 KiB (the
+/// format reader then names the problem); a FIFO that no one writes to is
+/// given up after `fifo_wait_seconds`. On failure, `error` names the cause.
+bool read_input_bytes(const std::string& path, std::string* bytes, std::string* error,
+                      int fifo_wait_seconds = 10);
+
+/// \brief Where a path leads, for "is this the same file?" questions.
+struct FileId {
+  bool exists = false;
+  unsigned long long device = 0, inode = 0;
+  std::string normalized;  // absolute, with the folder's symlinks resolved
+};
+FileId identify(const std::string& path);
+
+/// \brief Same file: the same inode when both exist, else the same normalized
+/// path (compared without case, since a case-insensitive disk would merge them).
+bool same_file(const FileId& a, const FileId& b);
+
+/// \brief Writes `data` to `path`. A regular file (or a new one) is written
+/// to a uniquely named temporary file beside it and renamed over it; a FIFO
+/// or character device (a terminal, /dev/null) is written through; anything
+/// else (a folder, a block device, a socket) is refused.
+bool write_output(const std::string& path, const std::string& data, std::string* error);
+
+/// \brief The last path component.
+std::string base_name(const std::string& path);
+
+/// \brief The lowercased extension without its dot ("" when there is none).
+std::string extension_of(const std::string& path);
+
+}  // namespace gapless::cli
