@@ -204,6 +204,46 @@ describe('failure paths', () => {
     }
   });
 
+  // Issue 11 item 10: the page appended its own explanation to the reader's
+  // message ('empty file. It looks like an empty file.').
+  it('an empty file, a blank one and a binary one: the problem said once, in one sentence', async () => {
+    const b = await start();
+    try {
+      // how often `word` occurs outside the quoted file name
+      const once = (text, word) => (text.replace(/"[^"]*"/g, '""').match(new RegExp(word, 'gi')) || []).length;
+      expect(await openFile(b.page, 'empty.trc', Buffer.alloc(0))).toBe('Could not open empty.trc.');
+      const empty = await errorMatching(b.page, /empty\.trc/);
+      expect(empty).toBe('Cannot read "empty.trc": the file is empty (0 bytes).');
+      expect(once(empty, 'empty\\b')).toBe(1);
+
+      expect(await openFile(b.page, 'blank.trc', ' \n\n\t\n')).toBe('Could not open blank.trc.');
+      const blank = await errorMatching(b.page, /blank\.trc/);
+      expect(blank).toMatch(/^Cannot read "blank\.trc": [^]*\bempty\b[^]*[^.]\.$/);
+      expect(once(blank, 'empty\\b')).toBe(1);
+      expect(blank).not.toMatch(/\. It looks like/);
+
+      // NUL bytes: the reader says it is not text; the page adds no "binary file" to that
+      expect(await openFile(b.page, 'nul.csv', Buffer.from('abc\0def,1,2\n'))).toBe('Could not open nul.csv.');
+      const nul = await errorMatching(b.page, /nul\.csv/);
+      expect(nul).toMatch(/^Cannot read "nul\.csv": [^]*[^.]\.$/);
+      expect(nul.split('. ')).toHaveLength(1);
+      expect(once(nul, 'not a text file') + once(nul, 'binary')).toBe(1);
+
+      // with a trial open, an empty file keeps it
+      expect(await openFile(b.page, 'tiny.trc', TINY_TRC)).toMatch(/^Opened tiny\.trc/);
+      expect(await openFile(b.page, 'empty.trc', Buffer.alloc(0))).toBe(
+        'Could not open empty.trc; still showing tiny.trc.',
+      );
+      expect(await errorMatching(b.page, /empty\.trc/)).toBe('Cannot read "empty.trc": the file is empty (0 bytes).');
+      expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
+      await expectUsable(b.page);
+      expect(foreignRequests(b.requests, origin)).toEqual([]);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
   it('a file over 200 MB is refused before it is read, saying the limit and why', async () => {
     const huge = join(work, 'huge.trc');
     writeFileSync(huge, '');

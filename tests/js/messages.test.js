@@ -48,6 +48,12 @@ describe('formats that are never marker data', () => {
     );
   });
 
+  it('an empty file is refused before the reader, said once', () => {
+    expect(unsupportedFormatMessage('e.trc', detectFileType(new Uint8Array(0), 'e.trc'))).toBe(
+      'Cannot read "e.trc": the file is empty (0 bytes).',
+    );
+  });
+
   it('a marker file, or a binary the reader must judge, passes through', () => {
     expect(unsupportedFormatMessage('a.trc', detectFileType(TRC, 'a.trc'))).toBeNull();
     expect(unsupportedFormatMessage('x.bin', detectFileType(new Uint8Array([1, 0, 2]), 'x.bin'))).toBeNull();

@@ -27,6 +27,22 @@ function ascii(bytes, start, length) {
   return s;
 }
 
+// UTF-16 (what Windows Notepad and Excel's "Unicode text" save): a byte
+// order mark, or ASCII with a NUL in every other byte.
+function isUtf16(b) {
+  if (b.length >= 2 && ((b[0] === 0xff && b[1] === 0xfe) || (b[0] === 0xfe && b[1] === 0xff))) return true;
+  const n = Math.min(b.length, 256) & ~1;
+  if (n < 8) return false;
+  let even = 0;
+  let odd = 0;
+  for (let i = 0; i < n; i += 2) {
+    if (b[i] === 0) even++;
+    if (b[i + 1] === 0) odd++;
+  }
+  const pairs = n / 2;
+  return (odd === pairs && even === 0) || (even === pairs && odd === 0);
+}
+
 export function extensionOf(name) {
   const m = /\.([A-Za-z0-9]+)$/.exec(String(name || ''));
   return m ? m[1].toLowerCase() : '';
@@ -41,6 +57,7 @@ export function detectFileType(bytes, name = '') {
     if (sig.test(b)) return { kind: sig.kind, label: sig.label, text: false };
   }
   const head = b.subarray(0, Math.min(b.length, 4096));
+  if (isUtf16(head)) return { kind: 'utf16', label: 'UTF-16 text', text: false };
   let controls = 0;
   for (const c of head) {
     if (c === 0) return { kind: 'binary', label: 'a binary file', text: false };
@@ -58,11 +75,41 @@ export function detectFileType(bytes, name = '') {
   return { kind: 'text', label: 'a text file', text: true };
 }
 
-// The sentence shown when a file cannot be read: the file, what it looks
-// like when that helps, and the reader's own message.
+// The sentence shown when a file cannot be read: the file, the reader's own
+// reason, and what the file looks like when that adds something the reason
+// and the name do not already say. One sentence, nothing said twice (it was
+// 'Cannot read "e.trc": empty file. It looks like an empty file.').
+const TEXT_KINDS = ['trc', 'csv', 'text'];
+
+// Whether `reason` (or the name) already says what `type` would add.
+const ALREADY_SAID = {
+  empty: () => true,
+  binary: (reason) => /not a text file|\bbinary\b/i.test(reason),
+  c3d: (reason, name) => /\bC3D\b/.test(reason) || extensionOf(name) === 'c3d',
+  utf16: (reason) => /UTF-?16/i.test(reason),
+};
+
+const LOOKS = {
+  utf16: 'it looks like UTF-16 text (save it as UTF-8 and open that)',
+};
+
 export function describeReadError(name, type, message) {
-  const looks = type && !['trc', 'csv', 'text'].includes(type.kind) ? ` It looks like ${type.label}.` : '';
-  return `Cannot read "${name}": ${message}${/[.!?]$/.test(message) ? '' : '.'}${looks}`;
+  const kind = type && type.kind;
+  let reason = String(message || 'unknown reason')
+    .trim()
+    .replace(/[.\s]+$/, '');
+  if (kind === 'empty') reason = 'the file is empty (0 bytes)';
+  else if (/^empty file$/i.test(reason)) {
+    reason = TEXT_KINDS.includes(kind)
+      ? 'the file is empty (it holds only spaces and blank lines)'
+      : 'the file is empty';
+  }
+  const said = ALREADY_SAID[kind];
+  const looks =
+    kind && !TEXT_KINDS.includes(kind) && !(said && said(reason, name))
+      ? LOOKS[kind] || `it looks like ${type.label}`
+      : '';
+  return `Cannot read "${name}": ${reason}${looks ? `; ${looks}` : ''}.`;
 }
 
 // Formats recognised from their first bytes that are never marker data: the
@@ -79,6 +126,8 @@ const WHAT_TO_DO = {
 
 // null when the content may be a marker file, else the sentence to show.
 export function unsupportedFormatMessage(name, type) {
+  // 0 bytes: nothing for the reader to judge.
+  if (type && type.kind === 'empty') return describeReadError(name, type, 'empty file');
   const advice = type && WHAT_TO_DO[type.kind];
   if (!advice) return null;
   return (

@@ -189,7 +189,8 @@ async function openPicked(file) {
   try {
     bytes = await readFile(file);
   } catch (e) {
-    return refuseFile(file.name, `Cannot read "${file.name}": the browser could not read it (${e.message}).`);
+    const why = String((e && e.message) || e).replace(/[.\s]+$/, '');
+    return refuseFile(file.name, `Cannot read "${file.name}": the browser could not read it (${why}).`);
   }
   return openFile(file.name, bytes);
 }
