@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ enum class Basis { Reference, SignInvariant };
 //    rank non-negative (T's diagonal >= 0).
 enum class Signs { MaxAbsPositive, Aligned };
 
+// The default ceiling on auto's expected mean error (see README, Methods).
+constexpr double kDefaultMaxExpectedErrorMm = 25.0;
+
 struct FillOptions {
   Method method = Method::Pca;
   Strategy strategy = Strategy::R2;
@@ -60,6 +64,10 @@ struct FillOptions {
   bool blend = true;
   int validation_positions = 2;
   unsigned seed = 1;
+  // auto writes no fill whose expected mean error is above this (mm, in any
+  // file units); such a gap stays a gap, its best fill held in the report.
+  // Single methods fill regardless and report the same kind of expectation.
+  double max_expected_error_mm = kDefaultMaxExpectedErrorMm;
 };
 
 // Expected error of one method for one gap, from self-validation (file units).
@@ -69,6 +77,10 @@ struct MethodScore {
   double max_error = 0;   // largest Euclidean error in any simulated gap
   int simulated = 0;      // simulated gaps this is based on (0: no estimate)
   int length = 0;         // their length (shorter than the gap when it had to be)
+  // The simulated gaps were shorter than the real gap: the error is
+  // extrapolated from them to the real length (see validate.cpp).
+  bool extrapolated = false;
+  std::string note;  // why there is no estimate, when there is none
 };
 
 struct GapResult {
@@ -83,6 +95,18 @@ struct GapResult {
   // A filled sample lies farther than one range of motion outside the range
   // the marker was measured in (on some axis). Flagged, never clipped.
   bool out_of_range = false;
+  // The chosen fill's expected mean and max error (file units; NaN if none).
+  double expected_mean = std::numeric_limits<double>::quiet_NaN();
+  double expected_max = std::numeric_limits<double>::quiet_NaN();
+  // What a lab should check about this gap (extrapolated estimate, candidates
+  // that disagree, a fill outside the measured range, a jump at a border).
+  std::vector<std::string> warnings;
+  // auto left the gap because its best expectation is over the limit.
+  bool over_limit = false;
+  // For a gap auto left although a candidate filled it: that candidate's
+  // fill (length() * 3 values), for the user to accept explicitly.
+  Method held_method = Method::Auto;
+  std::vector<double> held;
 };
 
 struct FillReport {

@@ -30,6 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A marker is reconstructed from at least this many other markers (three
 // markers fix a rigid segment).
 constexpr int kMinOtherMarkers = 3;
+// Frames in which every marker of a reconstruction is measured, at least.
+constexpr int kMinTrainingFrames = 10;
 // Memory for the shared per-pattern sums of R2 (beyond it: direct passes).
 constexpr size_t kGramCacheBytes = size_t{256} << 20;
 
@@ -167,11 +169,15 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
   const int others = cm - static_cast<int>(std::count(job.target.begin(), job.target.end(), 1));
   if (others < kMinOtherMarkers)
     return "fewer than 3 other markers are measured throughout the gap";
-  if (n <= d || n < 2) {
+  // Fewer complete frames than coordinates is fine: the covariance then has
+  // rank n - 1 and the kept PCs lie inside it (zero eigenvalues add nothing
+  // to the singular-value share). Below kMinTrainingFrames there is too little
+  // motion to learn a coordination from.
+  if (n < kMinTrainingFrames) {
     std::snprintf(buf, sizeof buf,
-                  "only %lld complete frames for %lld coordinates (the PCA needs more complete "
-                  "frames than coordinates)",
-                  static_cast<long long>(n), static_cast<long long>(d));
+                  "only %lld complete frames to learn from (the PCA needs at least %d frames in "
+                  "which all %lld of its markers are measured)",
+                  static_cast<long long>(n), kMinTrainingFrames, static_cast<long long>(d / 3));
     return buf;
   }
   const double* xyz = t.xyz.data();

@@ -90,6 +90,15 @@ unsigned name_hash(const std::string& name) {
 
 }  // namespace
 
+Trial coordinates_only(const Trial& t) {
+  Trial c;
+  c.markers = t.markers;
+  c.units = t.units;
+  c.rate = t.rate;
+  c.xyz = t.xyz;
+  return c;
+}
+
 const std::vector<Method>& auto_candidates() {
   // Blend is scored from the pca and local fills, so it must follow them.
   static const std::vector<Method> c = {Method::Pca,    Method::Local,  Method::Blend,
@@ -142,7 +151,7 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
       const Gap& g = gaps[i];
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a)
-          dst.at(f, g.marker, a) = 0.5 * (p.at(f, g.marker, a) + l.at(f, g.marker, a));
+          dst.at(f, g.marker, a) = blend_average(p.at(f, g.marker, a), l.at(f, g.marker, a));
     }
     return out;
   }
@@ -175,6 +184,151 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
   return out;
 }
 
+namespace {
+
+// Simulated gaps of one marker, sorted by start, and the real gap each
+// stands for.
+struct SimPlan {
+  std::vector<Gap> sim;
+  std::vector<size_t> owner;  // index into the real gaps
+};
+
+// Places the simulated gaps of marker `m`. Each real gap gets gaps of its own
+// length; where the marker's measured frames cannot hold that length (capped
+// so the marker keeps at least half of its measured frames), it gets gaps as
+// long as fit and as many again of half that length, so that the error can
+// be followed as the length grows and extrapolated to the real length.
+SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps,
+                         const std::vector<size_t>& real, const FillOptions& opt) {
+  const int frames = static_cast<int>(trial.num_frames());
+  int measured = 0;
+  for (int f = 0; f < frames; ++f) measured += !trial.missing(f, m);
+  const std::vector<Run> runs = measured_runs(trial, m);
+  int longest = 0;
+  for (const Run& r : runs) longest = std::max(longest, r.last - r.first + 1);
+  // Seeded by the marker's name, not its index, so positions do not depend
+  // on the marker order in the file.
+  std::mt19937 rng(opt.seed * 7919u + name_hash(trial.markers[m]));
+  std::vector<char> taken(frames, 0);
+  const int per_gap = real.size() * opt.validation_positions <= kMaxSimulatedPerMarker
+                          ? opt.validation_positions
+                          : 1;
+  SimPlan plan;
+  // Longer real gaps first: they are the hardest to place.
+  std::vector<size_t> order = real;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return gaps[a].length() > gaps[b].length(); });
+  auto place = [&](size_t i, int length) {
+    for (int k = 0; length >= 1 && k < per_gap; ++k) {
+      if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) return;
+      const int start = pick_position(runs, length, taken, rng);
+      if (start < 0) return;
+      Gap g;
+      g.marker = m;
+      g.start = start;
+      g.end = start + length - 1;
+      plan.sim.push_back(g);
+      plan.owner.push_back(i);
+    }
+  };
+  for (size_t i : order) {
+    if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) break;
+    const int length = std::min({gaps[i].length(), longest - 2, measured / 2});
+    place(i, length);
+    if (length < gaps[i].length() && length >= 8) place(i, length / 2);
+  }
+  std::vector<size_t> idx(plan.sim.size());
+  for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+  std::sort(idx.begin(), idx.end(),
+            [&](size_t a, size_t b) { return plan.sim[a].start < plan.sim[b].start; });
+  SimPlan sorted;
+  for (size_t k : idx) sorted.sim.push_back(plan.sim[k]), sorted.owner.push_back(plan.owner[k]);
+  return sorted;
+}
+
+// One simulated gap's outcome for one method.
+struct SimScore {
+  int length = 0;
+  size_t owner = 0;
+  double mean = kNaN, max = kNaN;  // NaN: the method could not fill it
+};
+
+// The expected error of `method` for a real gap of `length` frames from the
+// marker's simulated gaps. Simulated gaps of the gap's own length give it
+// directly. Otherwise it is extrapolated from the longest shorter ones, with
+// the error growing as length^b: b fitted (log-log least squares) over the
+// shorter lengths, never below kMinGrowth (a drift that does not grow with
+// length is the exception, and assuming it would make a long gap look as
+// safe as a short one) nor above kMaxGrowth.
+MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims) {
+  constexpr double kMinGrowth = 0.5, kMaxGrowth = 2.0;
+  MethodScore sc;
+  sc.method = method;
+  auto at_length = [&](int l, bool own_only, double* mean, double* max) {
+    int n = 0;
+    double sum = 0, worst = 0;
+    for (const SimScore& s : sims)
+      if (s.length == l && std::isfinite(s.mean) && (!own_only || s.owner == gap))
+        sum += s.mean, worst = std::max(worst, s.max), ++n;
+    if (n) *mean = sum / n, *max = worst;
+    return n;
+  };
+  double mean = 0, max = 0;
+  if (int n = at_length(length, true, &mean, &max)) {
+    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+    return sc;
+  }
+  if (int n = at_length(length, false, &mean, &max)) {  // another gap of the same length
+    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+    return sc;
+  }
+  std::vector<int> shorter, longer;
+  for (const SimScore& s : sims) {
+    if (!std::isfinite(s.mean)) continue;
+    std::vector<int>& into = s.length < length ? shorter : longer;
+    if (std::find(into.begin(), into.end(), s.length) == into.end()) into.push_back(s.length);
+  }
+  if (shorter.empty()) {
+    if (longer.empty()) {
+      sc.note = "could not fill any of its " + std::to_string(sims.size()) + " simulated gaps";
+      return sc;
+    }
+    // Only longer simulated gaps: their error, not scaled down.
+    const int l = *std::min_element(longer.begin(), longer.end());
+    sc.simulated = at_length(l, false, &mean, &max);
+    sc.mean_error = mean, sc.max_error = max, sc.length = l;
+    return sc;
+  }
+  std::sort(shorter.begin(), shorter.end());
+  double b = 1.0;
+  if (shorter.size() >= 2) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (int l : shorter) {
+      double m = 0, x = 0;
+      at_length(l, false, &m, &x);
+      if (!(m > 0)) continue;
+      const double lx = std::log(static_cast<double>(l)), ly = std::log(m);
+      sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+    }
+    const double den = n * sxx - sx * sx;
+    if (n >= 2 && den > 0) b = (n * sxy - sx * sy) / den;
+  }
+  b = std::min(kMaxGrowth, std::max(kMinGrowth, b));
+  const int l = shorter.back();
+  int n = at_length(l, true, &mean, &max);
+  if (n == 0) n = at_length(l, false, &mean, &max);
+  const double factor = std::pow(static_cast<double>(length) / l, b);
+  sc.mean_error = mean * factor;
+  sc.max_error = max * factor;
+  sc.simulated = n;
+  sc.length = l;
+  sc.extrapolated = true;
+  return sc;
+}
+
+}  // namespace
+
 std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
                                                     const std::vector<Gap>& gaps,
                                                     const std::vector<Method>& candidates,
@@ -182,70 +336,57 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
                                                     const ProgressFn& progress) {
   std::vector<std::vector<MethodScore>> scores(gaps.size());
   const int frames = static_cast<int>(trial.num_frames());
+  const int num_markers = static_cast<int>(trial.num_markers());
   // A light working copy: the fills need only the coordinates.
-  Trial w;
-  w.markers = trial.markers;
-  w.units = trial.units;
-  w.rate = trial.rate;
-  w.xyz = trial.xyz;
+  Trial w = coordinates_only(trial);
   std::vector<int> markers;
   for (const Gap& g : gaps)
     if (markers.empty() || markers.back() != g.marker) markers.push_back(g.marker);
   int done = 0;
   for (int m : markers) {
     std::vector<size_t> real;  // indices into gaps
-    int measured = 0;
     for (size_t i = 0; i < gaps.size(); ++i)
       if (gaps[i].marker == m) real.push_back(i);
-    for (int f = 0; f < frames; ++f) measured += !trial.missing(f, m);
-    const std::vector<Run> runs = measured_runs(trial, m);
-    int longest = 0;
-    for (const Run& r : runs) longest = std::max(longest, r.last - r.first + 1);
-    // Seeded by the marker's name, not its index, so positions do not depend
-    // on the marker order in the file.
-    std::mt19937 rng(opt.seed * 7919u + name_hash(trial.markers[m]));
-    std::vector<char> taken(frames, 0);
-    const int per_gap = real.size() * opt.validation_positions <= kMaxSimulatedPerMarker
-                            ? opt.validation_positions
-                            : 1;
-    // Simulated gaps and which real gap each stands for.
-    std::vector<Gap> sim;
-    std::vector<size_t> owner;
-    // Longer real gaps first: they are the hardest to place.
-    std::vector<size_t> order = real;
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return gaps[a].length() > gaps[b].length(); });
-    for (size_t i : order) {
-      if (static_cast<int>(sim.size()) >= kMaxSimulatedPerMarker) break;
-      // Capped so the marker keeps at least half of its measured frames.
-      const int length = std::min({gaps[i].length(), longest - 2, measured / 2});
-      for (int k = 0; length >= 1 && k < per_gap; ++k) {
-        const int start = pick_position(runs, length, taken, rng);
-        if (start < 0) break;
-        Gap g;
-        g.marker = m;
-        g.start = start;
-        g.end = start + length - 1;
-        sim.push_back(g);
-        owner.push_back(i);
-      }
-    }
+    const SimPlan plan = plan_simulations(trial, m, gaps, real, opt);
+    const std::vector<Gap>& sim = plan.sim;
+    const std::vector<size_t>& owner = plan.owner;
     if (sim.empty()) {
+      for (size_t i : real)
+        for (Method method : candidates) {
+          MethodScore sc;
+          sc.method = method;
+          sc.note =
+              "no room for a simulated gap (the marker is measured for at most 2 frames in a row)";
+          scores[i].push_back(sc);
+        }
       if (progress) progress(++done, static_cast<int>(markers.size()), trial.markers[m]);
       continue;
     }
-    // Sorted by start, owners kept aligned. aligned with the sorted simulated gaps.
-    {
-      std::vector<std::pair<Gap, size_t>> pairs;
-      for (size_t k = 0; k < sim.size(); ++k) pairs.push_back({sim[k], owner[k]});
-      std::sort(pairs.begin(), pairs.end(),
-                [](const auto& a, const auto& b) { return a.first.start < b.first.start; });
-      for (size_t k = 0; k < pairs.size(); ++k) sim[k] = pairs[k].first, owner[k] = pairs[k].second;
+    // The donors each real gap really has (measured throughout it and at its
+    // measured ends), and the markers it lacks.
+    std::map<size_t, std::vector<char>> donors;
+    for (size_t i : real) {
+      const int first = std::max(0, gaps[i].start - 1),
+                last = std::min(frames - 1, gaps[i].end + 1);
+      std::vector<char>& ok = donors[i];
+      ok.assign(num_markers, 1);
+      for (int d = 0; d < num_markers; ++d)
+        for (int f = first; f <= last && ok[d]; ++f) ok[d] = !trial.missing(f, d);
     }
     std::vector<double> truth;
     for (const Gap& g : sim)
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a) truth.push_back(trial.at(f, m, a));
+    // A simulated gap keeps its real gap's situation: the markers missing
+    // during the real gap are missing during the simulated one too, so every
+    // method, the PCA included, has only the donors the real gap has.
+    for (size_t k = 0; k < sim.size(); ++k) {
+      const std::vector<char>& ok = donors[owner[k]];
+      for (int d = 0; d < num_markers; ++d)
+        if (d != m && !ok[d])
+          for (int f = sim[k].start; f <= sim[k].end; ++f)
+            for (int a = 0; a < 3; ++a) w.at(f, d, a) = kNaN;
+    }
     auto punch = [&]() {
       for (const Gap& g : sim)
         for (int f = g.start; f <= g.end; ++f)
@@ -254,36 +395,31 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
         for (int f = gaps[i].start; f <= gaps[i].end; ++f)
           for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;
     };
+    auto unpunch_sims = [&]() {
+      for (const Gap& g : sim)
+        for (int f = g.start; f <= g.end; ++f)
+          for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;
+    };
     // Gaps of this marker as the fills see them: the real ones plus the simulated.
     std::vector<Gap> all = sim;
     for (size_t i : real) all.push_back(gaps[i]);
     std::sort(all.begin(), all.end(), [](const Gap& a, const Gap& b) { return a.start < b.start; });
-    // The donors each real gap really has: measured throughout it and at its
-    // measured ends. Its simulated gaps may only use those.
-    std::map<size_t, std::vector<char>> donors;
-    for (size_t i : real) {
-      const int first = std::max(0, gaps[i].start - 1),
-                last = std::min(frames - 1, gaps[i].end + 1);
-      std::vector<char>& ok = donors[i];
-      ok.assign(trial.num_markers(), 1);
-      for (size_t d = 0; d < ok.size(); ++d)
-        for (int f = first; f <= last && ok[d]; ++f) ok[d] = !trial.missing(f, static_cast<int>(d));
-    }
+    std::vector<size_t> offset(sim.size(), 0);
+    for (size_t k = 1; k < sim.size(); ++k) offset[k] = offset[k - 1] + sim[k - 1].length();
     // The pca and local fills of the simulated gaps (laid out as `truth`),
     // from which Blend is scored without filling again.
     std::map<Method, std::vector<double>> kept;
     for (Method method : candidates) {
       punch();
-      // Errors of each simulated gap, measured right after it is filled; the
-      // per-gap fills are undone at once so no fill serves as another's data.
-      std::vector<double> gap_mean(sim.size(), kNaN), gap_max(sim.size(), kNaN);
-      std::vector<size_t> offset(sim.size(), 0);
-      for (size_t k = 1; k < sim.size(); ++k) offset[k] = offset[k - 1] + sim[k - 1].length();
+      std::vector<SimScore> result(sim.size());
       const bool keep = method == Method::Pca || method == Method::Local;
       if (keep) kept[method].assign(truth.size(), kNaN);
       auto score = [&](size_t k) {
         const Gap& g = sim[k];
-        double s = 0, mx = 0;
+        SimScore& r = result[k];
+        r.length = g.length();
+        r.owner = owner[k];
+        double sum = 0, mx = 0;
         bool ok = true;
         for (int f = g.start; f <= g.end; ++f) {
           const size_t i = offset[k] + (f - g.start);
@@ -291,24 +427,23 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
           if (keep)
             for (int a = 0; a < 3; ++a) kept[method][i * 3 + a] = w.at(f, m, a);
           ok = ok && std::isfinite(e);
-          s += e, mx = std::max(mx, e);
+          sum += e, mx = std::max(mx, e);
         }
-        if (ok) gap_mean[k] = s / g.length(), gap_max[k] = mx;
+        if (ok) r.mean = sum / g.length(), r.max = mx;
       };
       if (method == Method::Blend) {
-        // The mean of the kept pca and local fills, written into the punched
-        // gaps and scored like any fill.
         const auto p = kept.find(Method::Pca), l = kept.find(Method::Local);
         if (p != kept.end() && l != kept.end()) {
           for (size_t k = 0; k < sim.size(); ++k)
             for (int f = sim[k].start; f <= sim[k].end; ++f) {
               const size_t i = offset[k] + (f - sim[k].start);
               for (int a = 0; a < 3; ++a)
-                w.at(f, m, a) = 0.5 * (p->second[i * 3 + a] + l->second[i * 3 + a]);
+                w.at(f, m, a) = blend_average(p->second[i * 3 + a], l->second[i * 3 + a]);
             }
-          for (size_t k = 0; k < sim.size(); ++k) score(k);
         }
+        for (size_t k = 0; k < sim.size(); ++k) score(k);
       } else if (method == Method::Pca) {
+        // Every gap of the marker at once, as the real fill runs it.
         apply_method(method, w, w, all, opt, stats);
         for (size_t k = 0; k < sim.size(); ++k) score(k);
       } else if (method == Method::Local) {
@@ -319,9 +454,6 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
           for (size_t k = 0; k < sim.size(); ++k)
             if (why[k].empty()) blend_borders(w, w, sim[k]);
         for (size_t k = 0; k < sim.size(); ++k) score(k);
-        for (const Gap& g : sim)
-          for (int f = g.start; f <= g.end; ++f)
-            for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;
       } else {
         for (size_t k = 0; k < sim.size(); ++k) {
           apply_method(method, w, w, {sim[k]}, opt, stats, &donors[owner[k]]);
@@ -330,42 +462,18 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
             for (int a = 0; a < 3; ++a) w.at(f, m, a) = kNaN;
         }
       }
-      // Per real gap: mean of its simulated gaps' mean errors, max of maxima.
-      std::vector<double> sum(gaps.size(), 0), worst(gaps.size(), 0);
-      std::vector<int> count(gaps.size(), 0), length(gaps.size(), 0);
-      for (size_t k = 0; k < sim.size(); ++k) {
-        if (std::isnan(gap_mean[k])) continue;
-        const size_t i = owner[k];
-        sum[i] += gap_mean[k];
-        worst[i] = std::max(worst[i], gap_max[k]);
-        ++count[i];
-        length[i] = sim[k].length();
-      }
-      for (size_t i : real) {
-        // Real gaps without simulated gaps of their own (past the cap, or no
-        // room) borrow those of the closest length.
-        size_t src = i;
-        if (count[i] == 0) {
-          int best = std::numeric_limits<int>::max();
-          for (size_t j : real)
-            if (count[j] > 0 && std::abs(gaps[j].length() - gaps[i].length()) < best)
-              best = std::abs(gaps[j].length() - gaps[i].length()), src = j;
-        }
-        MethodScore sc;
-        sc.method = method;
-        if (count[src] > 0) {
-          sc.mean_error = sum[src] / count[src];
-          sc.max_error = worst[src];
-          sc.simulated = count[src];
-          sc.length = length[src];
-        }
-        scores[i].push_back(sc);
-      }
+      unpunch_sims();
+      for (size_t i : real) scores[i].push_back(estimate(method, i, gaps[i].length(), result));
     }
-    // Restore the working copy for the next marker.
+    // Restore the working copy for the next marker: the marker, and the
+    // donors punched beside its simulated gaps.
     for (const Gap& g : all)
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a) w.at(f, m, a) = trial.at(f, m, a);
+    for (const Gap& g : sim)
+      for (int f = g.start; f <= g.end; ++f)
+        for (int d = 0; d < num_markers; ++d)
+          for (int a = 0; a < 3; ++a) w.at(f, d, a) = trial.at(f, d, a);
     if (progress) progress(++done, static_cast<int>(markers.size()), trial.markers[m]);
   }
   return scores;

@@ -26,6 +26,12 @@ std::vector<std::vector<MethodScore>> self_validate(
     const Trial& trial, const std::vector<Gap>& gaps, const std::vector<Method>& candidates,
     const FillOptions& options, const DonorStats& stats, const ProgressFn& progress);
 
+// Only the coordinates, names, units and rate: what the fills read and write.
+Trial coordinates_only(const Trial& trial);
+
+// Blend's two-model average of a pca and a local fill.
+inline double blend_average(double pca, double local) { return 0.5 * (pca + local); }
+
 // The candidates Auto chooses from.
 const std::vector<Method>& auto_candidates();
 

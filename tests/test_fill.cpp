@@ -208,14 +208,28 @@ TEST(Degenerate, MarkerNeverMeasuredStaysAGap) {
 }
 
 TEST(Degenerate, TooFewCompleteFramesIsReportedNotGuessed) {
-  Trial t = synthetic_trial(40, 10);  // 30 coordinates
-  punch(t, 0, 15, 39);                // 15 complete frames < 30 coordinates
+  Trial t = synthetic_trial(40, 10);
+  punch(t, 0, 8, 39);  // 8 complete frames: too little motion to learn from
   Result<FillReport> r = fill(t, FillOptions{});
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r->gaps.size(), 1u);
   EXPECT_FALSE(r->gaps[0].filled);
-  EXPECT_NE(r->gaps[0].reason.find("complete frames"), std::string::npos) << r->gaps[0].reason;
-  for (int f = 15; f < 40; ++f) EXPECT_TRUE(t.missing(f, 0));
+  EXPECT_NE(r->gaps[0].reason.find("only 8 complete frames"), std::string::npos)
+      << r->gaps[0].reason;
+  for (int f = 8; f < 40; ++f) EXPECT_TRUE(t.missing(f, 0));
+}
+
+TEST(Pca, FewerCompleteFramesThanCoordinatesStillReconstruct) {
+  // 40 markers = 120 coordinates, 60 complete frames: the covariance has rank
+  // 59, which the coordination of a few latent motions fits easily.
+  Trial t = synthetic_trial(120, 40, 5);
+  const Trial truth = t;
+  punch(t, 3, 60, 119);
+  Result<FillReport> r = fill(t, FillOptions{});
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->gaps.size(), 1u);
+  EXPECT_TRUE(r->gaps[0].filled) << r->gaps[0].reason;
+  EXPECT_LT(max_error(t, truth, 3, 60, 119), 5.0);
 }
 
 TEST(Degenerate, ConstantColumnsAndEveryMarkerGappedStillGiveFiniteFills) {
