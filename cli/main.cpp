@@ -48,7 +48,8 @@ const char* kUsageText =
     "  --min-cum-sv X                       (pca: singular-value share kept; default 0.99)\n"
     "  --pcs N                              (pca2013: PCs kept; default 40)\n"
     "  --basis reference|invariant          (pca change of basis; default reference)\n"
-    "  --signs maxabs|aligned               (PC sign convention; default maxabs)\n";
+    "  --signs maxabs|aligned               (PC sign convention; default maxabs)\n"
+    "  --max-expected-error MM              (auto leaves gaps expected worse; default 25)\n";
 
 struct UsageError {
   std::string message;
@@ -111,9 +112,19 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
   return a;
 }
 
-const std::vector<std::string> kFillFlags = {
-    "--method",           "--strategy",   "--near", "--second", "--sigma", "--gapped-weight",
-    "--distal-threshold", "--min-cum-sv", "--pcs",  "--basis",  "--signs", "--seed"};
+const std::vector<std::string> kFillFlags = {"--method",
+                                             "--strategy",
+                                             "--near",
+                                             "--second",
+                                             "--sigma",
+                                             "--gapped-weight",
+                                             "--distal-threshold",
+                                             "--min-cum-sv",
+                                             "--pcs",
+                                             "--basis",
+                                             "--signs",
+                                             "--seed",
+                                             "--max-expected-error"};
 
 FillOptions fill_options(const Args& a, Method default_method) {
   FillOptions o;
@@ -163,6 +174,11 @@ FillOptions fill_options(const Args& a, Method default_method) {
     o.gapped_weight = parse_number("--gapped-weight", a.get("--gapped-weight"));
   if (a.has("--distal-threshold"))
     o.distal_threshold = parse_number("--distal-threshold", a.get("--distal-threshold"));
+  if (a.has("--max-expected-error")) {
+    o.max_expected_error_mm = parse_number("--max-expected-error", a.get("--max-expected-error"));
+    if (!(o.max_expected_error_mm > 0))
+      throw UsageError{"--max-expected-error expects a positive number of mm"};
+  }
   if (a.has("--min-cum-sv")) o.min_cum_sv = parse_number("--min-cum-sv", a.get("--min-cum-sv"));
   if (a.has("--pcs")) {
     const double n = parse_number("--pcs", a.get("--pcs"));
@@ -247,24 +263,47 @@ int cmd_info(int argc, char** argv) {
   return kOk;
 }
 
+// The fill report. Per gap: marker, start and end (0-based frame indices,
+// inclusive), the file's own frame numbers, status, method, the chosen fill's
+// expected mean and max error in mm (null if none), its warnings, the jumps
+// at its borders, and the per-candidate table (errors in mm).
 std::string report_json(const Trial& t, const FillReport& r, const FillOptions& o) {
+  const double mm = mm_per_unit(t.units);
+  auto frame_number = [&](int f) {
+    return t.frame_numbers.size() == t.num_frames() ? json_number(t.frame_numbers[f])
+                                                    : std::to_string(f + 1);
+  };
   std::ostringstream s;
-  s << "{\"method\":" << json_string(method_name(o.method)) << ",\"gaps\":[";
+  s << "{\"method\":" << json_string(method_name(o.method)) << ",\"units\":" << json_string(t.units)
+    << ",\"max_expected_error_mm\":" << json_number(o.max_expected_error_mm) << ",\"gaps\":[";
   for (size_t i = 0; i < r.gaps.size(); ++i) {
     const GapResult& g = r.gaps[i];
     s << (i ? "," : "") << "{\"marker\":" << json_string(t.markers[g.gap.marker])
       << ",\"start\":" << g.gap.start << ",\"end\":" << g.gap.end
-      << ",\"length\":" << g.gap.length() << ",\"method\":" << json_string(method_name(g.method))
+      << ",\"first_frame\":" << frame_number(g.gap.start)
+      << ",\"last_frame\":" << frame_number(g.gap.end) << ",\"length\":" << g.gap.length()
+      << ",\"method\":" << json_string(method_name(g.method))
       << ",\"status\":" << json_string(g.filled ? "filled" : g.reason)
-      << ",\"jump_start\":" << json_number(g.jump_start)
+      << ",\"over_limit\":" << (g.over_limit ? "true" : "false");
+    if (g.held_method != Method::Auto)
+      s << ",\"held_method\":" << json_string(method_name(g.held_method));
+    s << ",\"expected_mean_mm\":" << json_number(g.expected_mean * mm)
+      << ",\"expected_max_mm\":" << json_number(g.expected_max * mm) << ",\"warnings\":[";
+    for (size_t k = 0; k < g.warnings.size(); ++k)
+      s << (k ? "," : "") << json_string(g.warnings[k]);
+    s << "],\"jump_start\":" << json_number(g.jump_start)
       << ",\"jump_end\":" << json_number(g.jump_end) << ",\"expected\":[";
     for (size_t k = 0; k < g.expected.size(); ++k) {
       const MethodScore& e = g.expected[k];
       s << (k ? "," : "") << "{\"method\":" << json_string(method_name(e.method));
       if (e.simulated > 0)
         s << ",\"mean_error\":" << json_number(e.mean_error)
-          << ",\"max_error\":" << json_number(e.max_error) << ",\"simulated\":" << e.simulated
-          << ",\"length\":" << e.length;
+          << ",\"max_error\":" << json_number(e.max_error)
+          << ",\"mean_error_mm\":" << json_number(e.mean_error * mm)
+          << ",\"max_error_mm\":" << json_number(e.max_error * mm)
+          << ",\"simulated\":" << e.simulated << ",\"length\":" << e.length
+          << ",\"extrapolated\":" << (e.extrapolated ? "true" : "false");
+      if (!e.note.empty()) s << ",\"note\":" << json_string(e.note);
       s << "}";
     }
     s << "]}";
@@ -297,12 +336,12 @@ void print_summary(const Trial& t, const FillReport& r) {
   std::printf("%-20s %7s %7s %7s  %-8s %9s %9s %6s %6s\n", "", "", "", "", "", "(mm)", "(mm)",
               "(step)", "(step)");
   for (const GapResult& g : r.gaps) {
-    const MethodScore* s = score_of(g, g.method);
     std::printf("%-20s %7d %7d %7d  %-8s %9s %9s %6s %6s  %s\n", t.markers[g.gap.marker].c_str(),
                 g.gap.start, g.gap.end, g.gap.length(), method_name(g.method),
-                s ? fmt(s->mean_error * mm).c_str() : "-", s ? fmt(s->max_error * mm).c_str() : "-",
+                fmt(g.expected_mean * mm).c_str(), fmt(g.expected_max * mm).c_str(),
                 fmt(g.jump_start, "%.1f").c_str(), fmt(g.jump_end, "%.1f").c_str(),
                 g.filled ? "filled" : g.reason.c_str());
+    for (const std::string& w : g.warnings) std::printf("%-20s   warning: %s\n", "", w.c_str());
   }
   std::printf("%d of %zu gaps filled\n", r.filled_count(), r.gaps.size());
   std::vector<Method> methods;
@@ -338,7 +377,7 @@ struct FileSummary {
   std::string file;
   size_t markers = 0, gaps = 0;
   int filled = 0, unfilled = 0;
-  double expected = NAN;  // mean expected error of the chosen methods (file units)
+  double expected = NAN;  // mean expected error of the chosen fills (mm)
   std::string units, error;
 };
 
@@ -452,9 +491,8 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
   double total = 0;
   int n = 0;
   for (const GapResult& g : r->gaps)
-    if (g.filled)
-      if (const MethodScore* s = score_of(g, g.method)) total += s->mean_error, ++n;
-  if (n) sum->expected = total / n;
+    if (g.filled && std::isfinite(g.expected_mean)) total += g.expected_mean, ++n;
+  if (n) sum->expected = total / n * mm_per_unit(t.units);
   return r->unfilled_count() > 0 ? kUnfilled : kOk;
 }
 
@@ -554,7 +592,7 @@ int cmd_fill(int argc, char** argv) {
       return fail(kUsage, d + ": with several inputs, -o and --report name folders");
   }
   int worst = kOk;
-  const std::string header = "file,markers,gaps,filled,not_filled,expected_error,units,error\n";
+  const std::string header = "file,markers,gaps,filled,not_filled,expected_error_mm,units,error\n";
   std::vector<std::pair<std::string, std::string>> rows;
   for (const std::string& in : a.positional) {
     FileSummary sum;

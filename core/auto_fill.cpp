@@ -35,6 +35,7 @@ struct Candidate {
   double expected_max = kNaN;
   double disagreement = kNaN;  // median distance to the others beyond their own error
   bool off_body = false;
+  bool proxied = false;  // the expectation comes from neighbours over the same frames
   bool filled() const { return why.empty(); }
   bool estimated() const { return std::isfinite(expected); }
 };
@@ -65,15 +66,21 @@ double mean_distance(const std::vector<double>& a, const std::vector<double>& b)
 // harder (the only step of a foot inside a quiet trial). The other candidates'
 // fills of the real gap tell: by the triangle inequality, c's true mean error
 // is at least its mean distance to k's fill minus k's own error. The lower
-// median over the other validated candidates of that bound is robust to a
-// few bad others, and raises c's expectation when most others disagree.
+// median of that bound over the candidates that expect to be better than c
+// is robust to a few bad ones, and raises c's expectation when most disagree.
 void cross_check(std::vector<Candidate>& cs) {
-  for (Candidate& c : cs) {
+  std::vector<double> base(cs.size());
+  for (size_t i = 0; i < cs.size(); ++i) base[i] = cs[i].expected;
+  for (size_t i = 0; i < cs.size(); ++i) {
+    Candidate& c = cs[i];
     if (!c.filled()) continue;
+    // Only candidates that expect to be better than c testify against it: a
+    // poor candidate's disagreement says as much about itself.
     std::vector<double> bounds;
-    for (const Candidate& k : cs)
-      if (&k != &c && k.filled() && std::isfinite(k.score.mean_error) && k.score.simulated > 0)
-        bounds.push_back(mean_distance(c.xyz, k.xyz) - k.score.mean_error);
+    for (size_t j = 0; j < cs.size(); ++j)
+      if (j != i && cs[j].filled() && std::isfinite(base[j]) &&
+          (!std::isfinite(base[i]) || base[j] < base[i]))
+        bounds.push_back(mean_distance(c.xyz, cs[j].xyz) - base[j]);
     if (bounds.empty()) continue;
     std::sort(bounds.begin(), bounds.end());
     c.disagreement = std::max(0.0, bounds[(bounds.size() - 1) / 2]);
@@ -85,6 +92,56 @@ void cross_check(std::vector<Candidate>& cs) {
       c.expected = c.disagreement;
     }
   }
+}
+
+// Interpolation sees only the marker's own samples at the gap's borders, so
+// its simulated gaps elsewhere say little about this gap: the motion inside
+// it is what matters. The nearest markers that are measured through the gap
+// moved with the marker, and their truth is known: interpolating them over
+// the same frames gives the error the situation implies. Mean over up to
+// kProxies of them; NaN when none qualifies.
+constexpr int kProxies = 3;
+
+double proxy_error(Method method, const Trial& original, Trial& scratch, const Gap& gap,
+                   const FillOptions& opt, const DonorStats& stats) {
+  if (gap.at_start || gap.at_end) return kNaN;
+  const int markers = static_cast<int>(original.num_markers());
+  const int before = gap.start - 1, after = gap.end + 1;
+  std::vector<std::pair<double, int>> near;
+  for (int d = 0; d < markers; ++d) {
+    if (d == gap.marker) continue;
+    bool ok = true;
+    for (int f = before; f <= after && ok; ++f) ok = !original.missing(f, d);
+    if (!ok) continue;
+    double dist = 0;
+    for (int f : {before, after}) {
+      double e2 = 0;
+      for (int a = 0; a < 3; ++a)
+        e2 += std::pow(original.at(f, d, a) - original.at(f, gap.marker, a), 2);
+      dist += std::sqrt(e2);
+    }
+    near.push_back({dist, d});
+  }
+  std::sort(near.begin(), near.end());
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < near.size() && n < kProxies; ++i) {
+    Gap g = gap;
+    g.marker = near[i].second;
+    if (!apply_method(method, original, scratch, {g}, opt, stats)[0].empty()) continue;
+    double e = 0;
+    for (int f = g.start; f <= g.end; ++f) {
+      double e2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        e2 += std::pow(scratch.at(f, g.marker, a) - original.at(f, g.marker, a), 2);
+        scratch.at(f, g.marker, a) = original.at(f, g.marker, a);
+      }
+      e += std::sqrt(e2);
+    }
+    sum += e / g.length();
+    ++n;
+  }
+  return n ? sum / n : kNaN;
 }
 
 // Candidates in order: validated and on the body first, by
@@ -180,6 +237,15 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       if (c.filled() && c.score.simulated > 0) {
         c.expected = c.score.mean_error;
         c.expected_max = c.score.max_error;
+        if (m == Method::Linear || m == Method::Spline) {
+          const double p = proxy_error(m, original, scratch, gap, opt, stats);
+          if (p > c.expected) {
+            c.expected_max *= c.expected > 0 ? p / c.expected : 1.0;
+            c.expected_max = std::max(c.expected_max, p);
+            c.expected = p;
+            c.proxied = true;
+          }
+        }
       }
       if (c.filled()) {
         copy_in(scratch, gap, c.xyz);
@@ -237,6 +303,11 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     const Candidate& best = *order.front();
     r.expected_mean = best.expected;
     r.expected_max = best.expected_max;
+    if (best.proxied)
+      r.warnings.push_back(
+          "expected error from the nearest markers interpolated over the same "
+          "frames (" +
+          mm_text(best.expected, mm) + " mm)");
     if (best.score.extrapolated)
       r.warnings.push_back("expected error extrapolated from " +
                            std::to_string(best.score.simulated) + " simulated gaps of up to " +

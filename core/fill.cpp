@@ -137,7 +137,11 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   std::vector<std::vector<MethodScore>> scores;
   if (options.validate && method != Method::Auto && method != Method::Pca2013 &&
       !(method == Method::Pca && options.strategy == Strategy::R1))
-    scores = self_validate(trial, gaps, {method}, options, stats, nullptr);
+    // Blend is scored from the pca and local fills of the same simulated gaps.
+    scores = method == Method::Blend
+                 ? self_validate(trial, gaps, {Method::Pca, Method::Local, Method::Blend},
+                                 options, stats, nullptr)
+                 : self_validate(trial, gaps, {method}, options, stats, nullptr);
 
   if (method == Method::Auto) {
     Result<FillReport> r = fill_auto(trial, options, gaps, stats, progress);

@@ -115,7 +115,7 @@ TEST_F(Cli, SeveralFilesGoToAFolderWithASummary) {
   EXPECT_NE(testing::read_file(tmp_ + "/rep/second.trc.json").find("\"gaps\":["),
             std::string::npos);
   const std::string csv = testing::read_file(tmp_ + "/out/summary.csv");
-  EXPECT_EQ(csv.rfind("file,markers,gaps,filled,not_filled,expected_error,units,error\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("file,markers,gaps,filled,not_filled,expected_error_mm,units,error\n", 0), 0u);
   EXPECT_NE(csv.find("\"second.trc\",8,2,2,0,"), std::string::npos) << csv;
   // One unreadable input: the others are still written, the exit code says so.
   const std::string bad = write("bad.trc", "PathFileType\t4\n");
