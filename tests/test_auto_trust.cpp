@@ -6,7 +6,9 @@
 #include <random>
 
 #include "fill.h"
+#include "io.h"
 #include "synthetic.h"
+#include "test_data.h"
 
 namespace gapless {
 namespace {
@@ -164,6 +166,32 @@ TEST(AutoTrust, TheLimitMustBePositive) {
   o.method = Method::Auto;
   o.max_expected_error_mm = 0;
   EXPECT_FALSE(fill(t, o).ok());
+}
+
+// The wasm build and the native CLI round differently (libm, contraction);
+// a fill must not amplify that. A relative change of 1e-13 in every measured
+// sample (far below any file's precision) may move a fill by rounding only.
+// Before the PCA's rank-revealing cut, it moved pca fills of Gait.trc by 1 m
+// and of sprintbasket.c3d by 0.37 m: the page and the CLI disagreed there.
+TEST(Conditioning, FillsDoNotAmplifyRounding) {
+  GAPLESS_REQUIRE_DATA(dir);
+  for (const char* name : {"btk/Gait.trc", "kineticstoolkit/sprintbasket.c3d"}) {
+    Result<Trial> t = read_trial(testing::read_file(dir + "/" + name));
+    ASSERT_TRUE(t.ok()) << name << ": " << t.error();
+    Trial a = *t, b = *t;
+    for (double& v : b.xyz)
+      if (!std::isnan(v)) v *= 1 + 1e-13;
+    FillOptions o;
+    o.method = Method::Pca;
+    ASSERT_TRUE(fill(a, o).ok());
+    ASSERT_TRUE(fill(b, o).ok());
+    double worst = 0;
+    for (size_t i = 0; i < a.xyz.size(); ++i) {
+      ASSERT_EQ(std::isnan(a.xyz[i]), std::isnan(b.xyz[i])) << name << " sample " << i;
+      if (!std::isnan(a.xyz[i])) worst = std::max(worst, std::fabs(a.xyz[i] - b.xyz[i]));
+    }
+    EXPECT_LT(worst * mm_per_unit(t->units), 1e-6) << name;
+  }
 }
 
 }  // namespace
