@@ -30,10 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A marker is reconstructed from at least this many other markers (three
 // markers fix a rigid segment).
 constexpr int kMinOtherMarkers = 3;
-// Eigenvalues below this share of the largest are rounding (see run_job);
-// two eigenvalues closer than kClusterGap of the largest are one cluster.
+// Eigenvalues below this share of the largest are rounding (see run_job).
 constexpr double kRankTolerance = 1e-10;
-constexpr double kClusterGap = 1e-9;
 // Frames in which every marker of a reconstruction is measured, at least.
 constexpr int kMinTrainingFrames = 10;
 // Memory for the shared per-pattern sums of R2 (beyond it: direct passes).
@@ -268,8 +266,7 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
   // space of both) are arbitrary directions the data never moved along; a
   // reconstruction through them amplifies rounding, so builds that round
   // differently (native and wasm) would disagree by metres. They are never
-  // kept, and a cut inside a cluster of equal eigenvalues (whose vectors are
-  // only defined as a subspace) moves below the cluster.
+  // kept.
   const auto numerical_rank = [](const VectorXd& ev) {
     const double tol = std::max(ev(0), 0.0) * kRankTolerance;
     Index r = 0;
@@ -278,10 +275,6 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
   };
   const int rank = std::min(numerical_rank(ev_ng), numerical_rank(ev_z));
   k = std::min(k, rank);
-  const auto split = [&](const VectorXd& ev, int kk) {
-    return kk >= ev.size() || ev(kk - 1) - ev(kk) > kClusterGap * std::max(ev(0), 0.0);
-  };
-  while (k > 1 && !(split(ev_ng, k) && split(ev_z, k))) --k;
   k = std::max(1, std::min<int>(k, static_cast<int>(d)));
   if (pcs_used) *pcs_used = k;
   MatrixXd png_k = png.leftCols(k), pz_k = pz.leftCols(k);

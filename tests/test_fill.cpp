@@ -168,7 +168,10 @@ TEST(Pca2013, UsesNamedNeighboursAndRejectsUnknownOnes) {
   Result<FillReport> r = fill(capped, o);
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_TRUE(r->gaps[0].filled);
-  EXPECT_EQ(r->pcs_used, 27);  // 40 capped at columns - 3
+  // 40 capped at the data's rank: 30 coordinates less the 3 zeroed and the 3
+  // that the per-frame centring on the complete markers removes. PCs past it
+  // are rounding-level directions (see pca_fill.cpp's rank-revealing cut).
+  EXPECT_EQ(r->pcs_used, 24);
   // This trial has 3 latent motions: a handful of PCs carries them.
   o.num_pcs = 6;
   Trial filled = t;
