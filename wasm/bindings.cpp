@@ -148,6 +148,7 @@ bool read_options(const val& options, gapless::FillOptions* out, std::string* er
   o.near_weight = number_or(options, "nearWeight", o.near_weight);
   o.second_weight = number_or(options, "secondWeight", o.second_weight);
   o.num_pcs = static_cast<int>(number_or(options, "numPcs", o.num_pcs));
+  o.max_expected_error_mm = number_or(options, "maxExpectedErrorMm", o.max_expected_error_mm);
   *out = o;
   return true;
 }
@@ -181,7 +182,8 @@ val parse_impl(const std::string& bytes) {
   return out;
 }
 
-val report_value(const gapless::FillReport& report) {
+// Errors cross in mm whatever the file's units (`mm` = mm per file unit).
+val report_value(const gapless::FillReport& report, double mm) {
   val out = val::object();
   val gaps = val::array();
   for (const auto& r : report.gaps) {
@@ -197,9 +199,22 @@ val report_value(const gapless::FillReport& report) {
       score.set("maxError", e.max_error);
       score.set("simulated", e.simulated);
       score.set("length", e.length);
+      score.set("meanErrorMm", e.mean_error * mm);
+      score.set("maxErrorMm", e.max_error * mm);
+      score.set("extrapolated", e.extrapolated);
+      score.set("note", e.note);
       expected.call<void>("push", score);
     }
     g.set("expected", expected);
+    g.set("expectedMeanMm", r.expected_mean * mm);
+    g.set("expectedMaxMm", r.expected_max * mm);
+    g.set("gapWarnings", string_array(r.warnings));
+    g.set("overLimit", r.over_limit);
+    g.set("outOfRange", r.out_of_range);
+    if (r.held_method != gapless::Method::Auto) {
+      g.set("heldMethod", std::string(gapless::method_name(r.held_method)));
+      g.set("held", float64_copy(r.held));
+    }
     g.set("jumpStart", r.jump_start);
     g.set("jumpEnd", r.jump_end);
     gaps.call<void>("push", g);
@@ -238,7 +253,7 @@ val fill_and_write(Trial& trial, const val& options, const val& progress, double
   val out = val::object();
   out.set("ok", true);
   out.set("xyz", float64_copy(trial.xyz));
-  out.set("report", report_value(*report));
+  out.set("report", report_value(*report, gapless::mm_per_unit(trial.units)));
   out.set("output", uint8_copy(*text));
   out.set("extension", std::string(gapless::format_extension(trial.source.format)));
   val timings = val::object();
