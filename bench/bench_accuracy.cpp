@@ -2,7 +2,10 @@
 //  1. Federolf (2013) Tables 1-4 protocol on the balance trial: 8 markers
 //     deleted after 430 / 2150 / 3870 frames, every method.
 //  2. Figures 4, 6 and 7 of the paper on the balance trial, as SVG.
-//  3. Real gap patterns (trials with gaps) imposed on gap-free trials.
+//  3. Real gap patterns (trials with gaps) imposed on gap-free trials and
+//     short crops of them, and the paper's protocol on the gap-free trials
+//     other than the balance trial (issue 12; see the comment of section 3
+//     for the environment variables that run a subset).
 // Prints markdown to stdout, writes SVGs into argv[1] (default docs/figures).
 // Every method runs with its default options: nothing is tuned to the data.
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -87,6 +91,8 @@ FillOptions pca2013_for(const std::string& marker) {
 struct Removed {
   std::vector<std::pair<int, int>> samples;
   std::vector<int> gap_length;  // per sample: length of the imposed gap holding it
+  std::vector<int> gap;         // per sample: index into `gaps` (section 3 only)
+  std::vector<Gap> gaps;        // the imposed gaps (section 3 only)
 };
 
 std::vector<double> errors_after_fill(const Trial& truth, const Trial& gapped,
@@ -377,13 +383,76 @@ void figure7(const Trial& t, const std::string& out_dir) {
 }
 
 // ---------------------------------------------------------------- section 3
+//
+// Issue 12 ("trust in auto"): the real occlusion patterns of the data dir
+// imposed on its gap-free trials and on short crops of them; auto against
+// every single method on the samples both fill, coverage, the calibration
+// of auto's expected error, gaps filled more than 50 mm off, where auto's
+// choice goes wrong, its stability over seeds; and the paper's protocol (one
+// marker deleted from N % of the trial on) on the gap-free trials other than
+// the balance trial. Section 3's markdown is collected and printed after a
+// "targets vs today" summary computed from it.
+//
+// Environment (all optional; for quick subsets while iterating):
+//   GAPLESS_BENCH_ONLY=3             section 3 only (skips sections 1-2)
+//   GAPLESS_BENCH_TARGETS=Dance,...  targets whose name contains one of these
+//   GAPLESS_BENCH_PATTERNS=walking2  pattern sources likewise
+//   GAPLESS_BENCH_SEEDS=2            imposition seeds 1..N (default 5)
+//   GAPLESS_BENCH_STABILITY=0        skip auto with validation seeds 2-5
+//   GAPLESS_BENCH_THREADS=1          worker threads (default: all cores)
+
+std::string g_out;  // section 3's markdown, printed after its summary
+
+void say(const char* format, ...) __attribute__((format(printf, 1, 2)));
+void say(const char* format, ...) {
+  va_list ap, copy;
+  va_start(ap, format);
+  va_copy(copy, ap);
+  char buf[2048];
+  const int n = std::vsnprintf(buf, sizeof buf, format, ap);
+  if (n >= static_cast<int>(sizeof buf)) {
+    std::string s(static_cast<size_t>(n) + 1, '\0');
+    std::vsnprintf(&s[0], s.size(), format, copy);
+    s.resize(n);
+    g_out += s;
+  } else if (n > 0) {
+    g_out.append(buf, n);
+  }
+  va_end(copy);
+  va_end(ap);
+}
+
+std::vector<std::string> env_list(const char* name) {
+  std::vector<std::string> out;
+  const char* v = std::getenv(name);
+  if (!v) return out;
+  std::stringstream ss(v);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+bool selected(const std::vector<std::string>& filter, const std::string& name) {
+  if (filter.empty()) return true;
+  for (const std::string& f : filter)
+    if (name.find(f) != std::string::npos) return true;
+  return false;
+}
+
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::atoi(v) : fallback;
+}
 
 // Gap pattern of a real trial: per marker with gaps, its gaps. Frames where
 // no marker at all is measured at the trial's start or end are cropped first
-// (btk/Gait.trc's first ~2 s): they are a trimming artefact, not occlusions.
+// (btk/Gait.trc's first ~2 s, walking2.c3d's first 206 frames): they are a
+// trimming artefact, not occlusions.
 struct Pattern {
   std::string name;
-  int frames = 0;
+  int source_frames = 0;                  // frames of the file
+  int frames = 0;                         // after the crop
+  int never = 0;                          // labels never measured: no occlusion pattern, left out
   std::vector<std::vector<Gap>> markers;  // Gap::marker unused
 };
 
@@ -395,6 +464,7 @@ Pattern pattern_of(const std::string& name, const Trial& t) {
   Pattern p;
   p.name = name;
   const int frames = static_cast<int>(t.num_frames()), nm = static_cast<int>(t.num_markers());
+  p.source_frames = frames;
   auto any = [&](int f) {
     for (int m = 0; m < nm; ++m)
       if (!t.missing(f, m) && !unlabelled(t.markers[m])) return true;
@@ -407,6 +477,7 @@ Pattern pattern_of(const std::string& name, const Trial& t) {
   std::vector<std::vector<Gap>> per(nm);
   for (const Gap& g : find_gaps(t)) per[g.marker].push_back(g);
   for (int m = 0; m < nm; ++m) {
+    if (unlabelled(t.markers[m])) continue;
     std::vector<Gap> gaps;
     int missing = 0;
     for (Gap g : per[m]) {
@@ -417,9 +488,67 @@ Pattern pattern_of(const std::string& name, const Trial& t) {
       gaps.push_back(g);
     }
     // A label never measured is not an occlusion pattern.
-    if (!gaps.empty() && missing < p.frames && !unlabelled(t.markers[m])) p.markers.push_back(gaps);
+    if (!gaps.empty() && missing >= p.frames) ++p.never;
+    if (!gaps.empty() && missing < p.frames) p.markers.push_back(gaps);
   }
   return p;
+}
+
+// The targets: gap-free trials, whole or as short crops (0-based frames
+// [from, from + frames)). Short trials broke auto (issue 12).
+struct TargetSpec {
+  const char* file;
+  int from = 0, frames = 0;  // frames 0: the whole trial
+};
+const TargetSpec kTargets[] = {{kBalance},
+                               {"opensim-core/constraintTest.trc"},
+                               {"btk/SprintMotion.trc"},
+                               {"btk/Dance.c3d"},
+                               {"btk/SprintMotion.trc", 338, 450},
+                               {"opensim-core/constraintTest.trc", 800, 500}};
+
+// Pattern sources: the earlier five, and the heaviest real occlusion of the
+// data dir (issue 12). btk/FunctionalWalk.c3d's 42 measured markers are
+// complete and its 32 other labels never measured: it yields no pattern.
+const char* const kPatternFiles[] = {"pyomeca/markers.csv",
+                                     "opensim-core/std_walking2_markers.trc",
+                                     "btk/Gait.trc",
+                                     "kineticstoolkit/sprintbasket.c3d",
+                                     "kineticstoolkit/walkingOptiTrack.c3d",
+                                     "kineticstoolkit/racing_full.c3d",
+                                     "opensim-core/walking2.c3d",
+                                     "opensim-core/dataWithBlanksForMissingMarkers.trc",
+                                     "btk/FunctionalWalk.c3d"};
+
+// The paper's protocol markers (Federolf 2013: LKNE, LSHO, LWRA), by name.
+const char* const kJoints[] = {"knee", "shoulder", "wrist"};
+const std::vector<std::string> kJointNames[] = {{"LKNE", "L.Knee.Lat", "L.Knee", "LKnee"},
+                                                {"LSHO", "L.AC", "L.Shoulder", "LShoulder"},
+                                                {"LWRA", "L.Wrist.Rad", "L.Wrist", "LWrist"}};
+// btk/Dance.c3d has generic labels (Channel101...). Its markers sit in rigid
+// clusters (distance SD <= 10 mm): the marker of one side's thigh triad
+// farthest from the pelvis cluster and nearest the foot cluster (Channel122),
+// of the upper-arm triad nearest the trunk and head (Channel117), and of that
+// side's hand cluster nearest the upper arm (Channel125).
+const std::map<std::string, std::vector<std::string>> kJointsByPosition = {
+    {"btk/Dance.c3d", {"Channel122", "Channel117", "Channel125"}}};
+
+struct Target {
+  std::string file, name;
+  Trial trial;                     // coordinates only
+  long own_missing = 0;            // missing samples of the target itself (never scored)
+  std::vector<std::string> joint;  // per kJoints: marker used ("" when none)
+  bool joints_by_position = false;
+};
+
+Trial coordinates(const Trial& t, int from, int frames) {
+  Trial c;
+  c.markers = t.markers;
+  c.units = t.units;
+  c.rate = t.rate;
+  const size_t w = t.num_markers() * 3;
+  c.xyz.assign(t.xyz.begin() + from * w, t.xyz.begin() + (from + frames) * w);
+  return c;
 }
 
 struct Scenario {
@@ -431,7 +560,8 @@ struct Scenario {
 // distinct random target markers (a random subset of them when the pattern
 // has more); a pattern longer than the target contributes a random window of
 // the target's length, a shorter one has its gap starts scaled by
-// target/pattern length (lengths kept, edge gaps stay at the edges).
+// target/pattern length (lengths kept, edge gaps stay at the edges). Only
+// samples the target measured are removed and scored.
 Trial impose(const Trial& truth, const Pattern& p, unsigned seed, Removed* removed) {
   std::mt19937 rng(seed);
   const int T = static_cast<int>(truth.num_frames()), M = static_cast<int>(truth.num_markers());
@@ -460,7 +590,7 @@ Trial impose(const Trial& truth, const Pattern& p, unsigned seed, Removed* remov
       for (int f = a; f <= b; ++f) mask[static_cast<size_t>(f) * M + m] = 1;
     }
   }
-  Trial g;  // coordinates only: 75 copies of the source rows would cost ~0.4 GB
+  Trial g;  // coordinates only
   g.markers = truth.markers;
   g.units = truth.units;
   g.rate = truth.rate;
@@ -469,12 +599,19 @@ Trial impose(const Trial& truth, const Pattern& p, unsigned seed, Removed* remov
     for (int m = 0; m < M; ++m)
       if (mask[static_cast<size_t>(f) * M + m])
         for (int a = 0; a < 3; ++a) g.at(f, m, a) = kNaN;
-  // Lengths of the gaps as imposed (overlapping scaled gaps have merged).
-  for (const Gap& gap : find_gaps(g))
+  if (!removed) return g;
+  // Gaps as imposed (overlapping scaled gaps have merged).
+  for (const Gap& gap : find_gaps(g)) {
+    bool any = false;
     for (int f = gap.start; f <= gap.end; ++f) {
+      if (truth.missing(f, gap.marker)) continue;
+      any = true;
       removed->samples.push_back({f, gap.marker});
       removed->gap_length.push_back(gap.length());
+      removed->gap.push_back(static_cast<int>(removed->gaps.size()));
     }
+    if (any) removed->gaps.push_back(gap);
+  }
   return g;
 }
 
@@ -502,9 +639,60 @@ struct Tally {
     std::nth_element(kept.begin(), kept.begin() + kept.size() / 2, kept.end());
     return fmt(kept[kept.size() / 2]);
   }
+  double mean_value() const { return filled ? sum / filled : kNaN; }
   std::string mean() const { return filled ? fmt(sum / filled) : "–"; }
   std::string share() const { return removed ? fmt(100.0 * filled / removed, "%.1f%%") : "–"; }
 };
+
+// Auto's summed error over the summed error of one single method, on the
+// samples both filled.
+struct Ratio {
+  long n = 0;
+  double a = 0, s = 0;
+  void add(double auto_e, double single_e) {
+    if (!std::isfinite(auto_e) || !std::isfinite(single_e)) return;
+    ++n, a += auto_e, s += single_e;
+  }
+  double value() const { return n && s > 0 ? a / s : kNaN; }
+  std::string cell() const {
+    if (!n) return "–";
+    return fmt(value()) + " (" + fmt(a / n, "%.1f") + " / " + fmt(s / n, "%.1f") + ")";
+  }
+};
+
+// Calibration of auto's expected error: per filled gap, the actual mean
+// error against the chosen method's MethodScore (simulated > 0).
+struct Calibration {
+  int gaps = 0, estimated = 0, within = 0, unestimated = 0, under = 0, over = 0;
+  long samples = 0, bad_samples = 0, unestimated_samples = 0;
+  std::vector<double> ratio;
+  void add(double actual, double expected, int n) {  // expected NaN: none
+    ++gaps;
+    if (!std::isfinite(expected)) {
+      ++unestimated, unestimated_samples += n;
+      return;
+    }
+    ++estimated, samples += n;
+    within += actual >= 0.5 * expected && actual <= 2 * expected;
+    under += actual > 2 * expected;
+    over += actual < 0.5 * expected;
+    if (actual > 3 * expected + 2) bad_samples += n;
+    if (expected > 0) ratio.push_back(actual / expected);
+  }
+  double within_share() const { return estimated ? 100.0 * within / estimated : kNaN; }
+  double bad_share() const { return samples ? 100.0 * bad_samples / samples : kNaN; }
+  std::string median_ratio() {
+    if (ratio.empty()) return "–";
+    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+    return fmt(ratio[ratio.size() / 2]);
+  }
+};
+
+const MethodScore* chosen_score(const GapResult& g) {
+  for (const MethodScore& x : g.expected)
+    if (x.method == g.method && x.simulated > 0) return &x;
+  return nullptr;
+}
 
 struct MultiMethod {
   std::string name;
@@ -512,50 +700,101 @@ struct MultiMethod {
   bool in_common = true;  // part of the "every method filled it" comparison
 };
 
+const char* where_of(const Gap& g) {
+  return g.at_start && g.at_end ? "whole trial"
+         : g.at_start           ? "start"
+         : g.at_end             ? "end"
+                                : "interior";
+}
+
+// The paper's protocol on the gap-free targets other than the balance trial.
+struct PaperRun {
+  int target = 0, joint = 0, keep_pct = 0;
+  std::vector<Evaluation> ev;  // per paper-protocol method
+  std::vector<bool> ok;
+};
+
+struct Summary {  // the issue's targets, as measured
+  std::vector<std::string> rows;
+};
+
 void multigap() {
-  const std::vector<std::string> target_files = {kBalance, "opensim-core/constraintTest.trc",
-                                                 "btk/SprintMotion.trc"};
-  const std::vector<std::string> pattern_files = {
-      "pyomeca/markers.csv", "opensim-core/std_walking2_markers.trc", "btk/Gait.trc",
-      "kineticstoolkit/sprintbasket.c3d", "kineticstoolkit/walkingOptiTrack.c3d"};
-  std::vector<Trial> targets;
-  std::vector<std::string> target_names;
-  for (const std::string& f : target_files) {
-    Result<Trial> t = load(f);
+  const std::vector<std::string> target_filter = env_list("GAPLESS_BENCH_TARGETS");
+  const std::vector<std::string> pattern_filter = env_list("GAPLESS_BENCH_PATTERNS");
+  const int kSeeds = std::max(1, env_int("GAPLESS_BENCH_SEEDS", 5));
+  const bool stability = env_int("GAPLESS_BENCH_STABILITY", 1) != 0;
+  constexpr int kValidationSeeds = 5;
+
+  // ------------------------------------------------------------ targets
+  std::vector<Target> targets;
+  for (const TargetSpec& spec : kTargets) {
+    Result<Trial> t = load(spec.file);
+    std::string name = spec.file;
+    if (spec.frames > 0)
+      name += " [" + std::to_string(spec.from) + "–" + std::to_string(spec.from + spec.frames - 1) +
+              "]";
+    if (!selected(target_filter, name)) continue;
     if (!t) {
-      std::printf("(target %s skipped: %s)\n", f.c_str(), t.error().c_str());
+      say("(target %s skipped: %s)\n\n", name.c_str(), t.error().c_str());
       continue;
     }
-    targets.push_back(std::move(*t));
-    target_names.push_back(f);
+    const int frames = spec.frames > 0 ? std::min<int>(spec.frames, t->num_frames() - spec.from)
+                                       : static_cast<int>(t->num_frames());
+    Target tg;
+    tg.file = spec.file;
+    tg.name = name;
+    tg.trial = coordinates(*t, spec.from, frames);
+    for (size_t f = 0; f < tg.trial.num_frames(); ++f)
+      for (size_t m = 0; m < tg.trial.num_markers(); ++m) tg.own_missing += tg.trial.missing(f, m);
+    const auto by_position = kJointsByPosition.find(spec.file);
+    tg.joints_by_position = by_position != kJointsByPosition.end();
+    for (int j = 0; j < 3; ++j) {
+      std::string found;
+      if (tg.joints_by_position) {
+        if (marker_index(tg.trial, by_position->second[j]) >= 0) found = by_position->second[j];
+      } else {
+        for (const std::string& n : kJointNames[j])
+          if (found.empty() && marker_index(tg.trial, n) >= 0) found = n;
+      }
+      tg.joint.push_back(found);
+    }
+    targets.push_back(std::move(tg));
   }
+  const int nt = static_cast<int>(targets.size());
+
+  // ------------------------------------------------------------ patterns
   std::vector<Pattern> patterns;
-  std::printf(
-      "## 3. Real gap patterns imposed on gap-free trials\n\nGap patterns:\n\n"
-      "| pattern source | frames (cropped) | markers with gaps | gaps | missing | "
-      "median gap | longest gap |\n|---|---|---|---|---|---|---|\n");
-  for (const std::string& f : pattern_files) {
-    Result<Trial> t = load(f);
-    if (!t) {
-      std::printf("| %s | not read: %s | | | | | |\n", f.c_str(), t.error().c_str());
-      continue;
+  std::string pattern_table;
+  {
+    std::string saved;
+    std::swap(saved, g_out);
+    say("| pattern source | frames (cropped of file) | markers with gaps | never measured | gaps "
+        "| missing | median gap | longest gap |\n|---|---|---|---|---|---|---|---|\n");
+    for (const char* f : kPatternFiles) {
+      if (!selected(pattern_filter, f)) continue;
+      Result<Trial> t = load(f);
+      if (!t) {
+        say("| %s | not read: %s | | | | | | |\n", f, t.error().c_str());
+        continue;
+      }
+      Pattern p = pattern_of(f, *t);
+      size_t labelled = 0;
+      for (const std::string& name : t->markers) labelled += !unlabelled(name);
+      std::vector<int> lengths;
+      long missing = 0;
+      for (const auto& gaps : p.markers)
+        for (const Gap& g : gaps) lengths.push_back(g.length()), missing += g.length();
+      std::sort(lengths.begin(), lengths.end());
+      say("| %s | %d of %d | %zu of %zu | %d | %zu | %.1f%% | %d | %d |\n", f, p.frames,
+          p.source_frames, p.markers.size(), labelled, p.never, lengths.size(),
+          100.0 * missing / (static_cast<double>(p.frames) * labelled),
+          lengths.empty() ? 0 : lengths[lengths.size() / 2], lengths.empty() ? 0 : lengths.back());
+      if (!p.markers.empty()) patterns.push_back(std::move(p));
     }
-    Pattern p = pattern_of(f, *t);
-    size_t labelled = 0;
-    for (const std::string& name : t->markers) labelled += !unlabelled(name);
-    std::vector<int> lengths;
-    long missing = 0;
-    for (const auto& gaps : p.markers)
-      for (const Gap& g : gaps) lengths.push_back(g.length()), missing += g.length();
-    std::sort(lengths.begin(), lengths.end());
-    std::printf("| %s | %d | %zu of %zu | %zu | %.1f%% | %d | %d |\n", f.c_str(), p.frames,
-                p.markers.size(), labelled, lengths.size(),
-                100.0 * missing / (static_cast<double>(p.frames) * labelled),
-                lengths.empty() ? 0 : lengths[lengths.size() / 2],
-                lengths.empty() ? 0 : lengths.back());
-    if (!p.markers.empty()) patterns.push_back(std::move(p));
+    std::swap(saved, g_out);
+    pattern_table = saved;
   }
-  std::printf("\n");
+  const int np = static_cast<int>(patterns.size());
 
   const std::vector<MultiMethod> methods = {
       {"linear", options_for(Method::Linear)},
@@ -568,51 +807,211 @@ void multigap() {
       {"blend", options_for(Method::Blend)},
       {"auto", options_for(Method::Auto)}};
   const int nm = static_cast<int>(methods.size());
-  constexpr int kSeeds = 5;
+  const int auto_m = nm - 1;  // the singles are 0 .. nm - 2
+  int pca_m = 2, local_m = 6, blend_m = 7;
+
   std::vector<Scenario> scenarios;
-  for (int t = 0; t < static_cast<int>(targets.size()); ++t)
-    for (int p = 0; p < static_cast<int>(patterns.size()); ++p)
-      for (unsigned s = 1; s <= kSeeds; ++s) scenarios.push_back({t, p, s});
+  for (int t = 0; t < nt; ++t)
+    for (int p = 0; p < np; ++p)
+      for (unsigned s = 1; s <= static_cast<unsigned>(kSeeds); ++s) scenarios.push_back({t, p, s});
   const int ns = static_cast<int>(scenarios.size());
+  auto seed_of = [&](const Scenario& sc) { return sc.seed * 1000u + sc.pattern * 10u + sc.target; };
   std::vector<Removed> removed(ns);
-  std::vector<Trial> gapped(ns);
   for (int i = 0; i < ns; ++i) {
     const Scenario& sc = scenarios[i];
-    gapped[i] = impose(targets[sc.target], patterns[sc.pattern],
-                       sc.seed * 1000u + sc.pattern * 10u + sc.target, &removed[i]);
+    impose(targets[sc.target].trial, patterns[sc.pattern], seed_of(sc), &removed[i]);
   }
-  // [scenario][method] -> per-sample errors; auto's choices per gap.
-  std::vector<std::vector<double>> err(ns * nm);
+
+  // ------------------------------------------------------------ paper protocol (unseen)
+  const std::vector<MultiMethod> paper_m = {
+      {"pca (R2)", options_for(Method::Pca)},    {"local", options_for(Method::Local)},
+      {"blend", options_for(Method::Blend)},     {"rigid", options_for(Method::Rigid)},
+      {"pattern", options_for(Method::Pattern)}, {"auto", options_for(Method::Auto)}};
+  const int npm = static_cast<int>(paper_m.size());
+  const int kKeepPct[] = {10, 50, 90};
+  std::vector<PaperRun> paper_runs;
+  for (int t = 0; t < nt; ++t) {
+    if (targets[t].file == kBalance) continue;
+    for (int j = 0; j < 3; ++j) {
+      if (targets[t].joint[j].empty()) continue;
+      for (int k : kKeepPct) {
+        PaperRun r;
+        r.target = t, r.joint = j, r.keep_pct = k;
+        r.ev.resize(npm);
+        r.ok.assign(npm, false);
+        paper_runs.push_back(std::move(r));
+      }
+    }
+  }
+  const int npr = static_cast<int>(paper_runs.size());
+
+  // ------------------------------------------------------------ jobs
+  // kind 0: scenario x method; 1: auto with validation seed 2..5 on the
+  // seed-1 scenarios; 2: paper protocol run x method.
+  struct Job {
+    int kind, a, b;
+    double cost;
+  };
+  std::vector<Job> jobs;
+  auto size_of = [&](int t) {
+    return static_cast<double>(targets[t].trial.num_frames()) * targets[t].trial.num_markers();
+  };
+  auto weight = [](Method m) {
+    return m == Method::Auto ? 6.0 : (m == Method::Local || m == Method::Blend) ? 3.0 : 1.0;
+  };
+  for (int s = 0; s < ns; ++s)
+    for (int m = 0; m < nm; ++m)
+      jobs.push_back({0, s, m, size_of(scenarios[s].target) * weight(methods[m].o.method)});
+  if (stability)
+    for (int s = 0; s < ns; ++s)
+      if (scenarios[s].seed == 1)
+        for (int v = 2; v <= kValidationSeeds; ++v)
+          jobs.push_back({1, s, v, size_of(scenarios[s].target) * weight(Method::Auto)});
+  for (int r = 0; r < npr; ++r)
+    for (int m = 0; m < npm; ++m)
+      jobs.push_back({2, r, m, 0.3 * size_of(paper_runs[r].target) * weight(paper_m[m].o.method)});
+  std::stable_sort(jobs.begin(), jobs.end(),
+                   [](const Job& x, const Job& y) { return x.cost > y.cost; });
+
+  std::vector<std::vector<float>> err(ns * nm);
   std::vector<double> seconds(ns * nm, 0);
   std::vector<FillReport> auto_report(ns);
-  // Per [scenario][method]: unfilled gaps per reason (numbers replaced by N).
+  std::vector<std::vector<float>> stab_err(ns * kValidationSeeds);
   std::vector<std::map<std::string, int>> why(ns * nm);
-  parallel_for(ns * nm, [&](int i) {
-    const int s = i / nm, m = i % nm;
-    const auto t0 = std::chrono::steady_clock::now();
-    FillReport report;
-    err[i] = errors_after_fill(targets[scenarios[s].target], gapped[s], removed[s], methods[m].o,
-                               &report);
-    for (const GapResult& g : report.gaps) {
-      if (g.filled) continue;
-      std::string r;
-      const std::string prefix = "not filled: ";
-      for (char c : g.reason.substr(g.reason.rfind(prefix, 0) == 0 ? prefix.size() : 0))
-        if (!std::isdigit(static_cast<unsigned char>(c)))
-          r += c;
-        else if (r.empty() || r.back() != 'N')
-          r += 'N';
-      ++why[i][r];
+  auto to_float = [](const std::vector<double>& v) {
+    return std::vector<float>(v.begin(), v.end());
+  };
+  std::atomic<int> done{0};
+  const int total_jobs = static_cast<int>(jobs.size());
+  const auto started = std::chrono::steady_clock::now();
+  parallel_for(total_jobs, [&](int j) {
+    const Job& job = jobs[j];
+    if (job.kind == 2) {
+      PaperRun& r = paper_runs[job.a];
+      const Trial& t = targets[r.target].trial;
+      const int keep = static_cast<int>(std::lround(r.keep_pct / 100.0 * t.num_frames()));
+      Result<Evaluation> e =
+          evaluate_deletion(t, targets[r.target].joint[r.joint], keep, paper_m[job.b].o);
+      if (e)
+        r.ev[job.b] = std::move(*e), r.ok[job.b] = true;
+      else
+        std::fprintf(stderr, "paper protocol on %s: %s\n", targets[r.target].name.c_str(),
+                     e.error().c_str());
+    } else {
+      const int s = job.a;
+      const Scenario& sc = scenarios[s];
+      const Trial& truth = targets[sc.target].trial;
+      const Trial gapped = impose(truth, patterns[sc.pattern], seed_of(sc), nullptr);
+      if (job.kind == 1) {
+        FillOptions o = options_for(Method::Auto);
+        o.seed = job.b;
+        stab_err[s * kValidationSeeds + job.b - 1] =
+            to_float(errors_after_fill(truth, gapped, removed[s], o));
+      } else {
+        const int m = job.b, i = s * nm + m;
+        const auto t0 = std::chrono::steady_clock::now();
+        FillReport report;
+        err[i] = to_float(errors_after_fill(truth, gapped, removed[s], methods[m].o, &report));
+        for (const GapResult& g : report.gaps) {
+          if (g.filled) continue;
+          std::string r;
+          const std::string prefix = "not filled: ";
+          for (char c : g.reason.substr(g.reason.rfind(prefix, 0) == 0 ? prefix.size() : 0))
+            if (!std::isdigit(static_cast<unsigned char>(c)))
+              r += c;
+            else if (r.empty() || r.back() != 'N')
+              r += 'N';
+          ++why[i][r];
+        }
+        if (m == auto_m) auto_report[s] = std::move(report);
+        seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
     }
-    if (methods[m].o.method == Method::Auto) auto_report[s] = std::move(report);
-    seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int d = ++done;
+    if (d % 50 == 0 || d == total_jobs)
+      std::fprintf(
+          stderr, "  section 3: %d of %d fills (%.0f s)\n", d, total_jobs,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   });
+  if (stability)
+    for (int s = 0; s < ns; ++s)
+      if (scenarios[s].seed == 1) stab_err[s * kValidationSeeds] = err[s * nm + auto_m];
 
-  // Tables: per target trial and all pooled (index targets.size()).
-  const int nt = static_cast<int>(targets.size());
+  // Per scenario and gap: the removed samples of the gap.
+  std::vector<std::vector<std::vector<int>>> gap_samples(ns);
+  for (int s = 0; s < ns; ++s) {
+    gap_samples[s].resize(removed[s].gaps.size());
+    for (size_t k = 0; k < removed[s].samples.size(); ++k)
+      gap_samples[s][removed[s].gap[k]].push_back(static_cast<int>(k));
+  }
+  // Mean over a gap's samples; *complete: every sample filled.
+  auto gap_mean = [](const std::vector<float>& e, const std::vector<int>& idx, bool* complete) {
+    double sum = 0;
+    int n = 0;
+    for (int k : idx)
+      if (std::isfinite(e[k])) sum += e[k], ++n;
+    if (complete) *complete = n == static_cast<int>(idx.size()) && n > 0;
+    return n ? sum / n : kNaN;
+  };
+  // Auto's report entry per removed gap.
+  std::vector<std::vector<const GapResult*>> auto_gap(ns);
+  for (int s = 0; s < ns; ++s) {
+    auto_gap[s].assign(removed[s].gaps.size(), nullptr);
+    for (size_t gi = 0; gi < removed[s].gaps.size(); ++gi)
+      for (const GapResult& g : auto_report[s].gaps)
+        if (g.gap.marker == removed[s].gaps[gi].marker && g.gap.start == removed[s].gaps[gi].start)
+          auto_gap[s][gi] = &g;
+  }
+  auto mm_of = [&](int s) { return mm_per_unit(targets[scenarios[s].target].trial.units); };
+
+  // Summary figures (the issue's targets), gathered along the way.
+  double worst_target_ratio = -1, worst_bin_ratio = -1;
+  std::string worst_target_where, worst_bin_where;
+  double worst_target_ratio_r2 = -1, worst_bin_ratio_r2 = -1;  // pca R1 left out
+  std::string worst_target_where_r2, worst_bin_where_r2;
+  int target_pairs = 0, target_pairs_over = 0, bin_pairs = 0, bin_pairs_over = 0;
+  constexpr long kMinRatioSamples = 100;
+
+  // ------------------------------------------------------------ targets & patterns tables
+  say("## 3. Real gap patterns imposed on gap-free trials (issue 12)\n\n");
+  const size_t summary_at = g_out.size();  // the summary goes here
+  say("### Targets and patterns\n\n"
+      "Targets: gap-free trials of the data dir, two of them also as short crops (0-based "
+      "frames, inclusive), since short trials broke auto. Only samples the target measured "
+      "are deleted and scored. The paper-protocol markers (knee / shoulder / wrist, as the "
+      "paper's LKNE / LSHO / LWRA) are found by name; btk/Dance.c3d has generic labels "
+      "(Channel###), so its markers were chosen by position in its rigid marker clusters "
+      "(see bench_accuracy.cpp).\n\n"
+      "| target | markers | frames | rate Hz | units | missing samples | knee | shoulder | wrist "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const Target& t : targets) {
+    say("| %s | %zu | %zu | %.2f | %s | %ld |", t.name.c_str(), t.trial.num_markers(),
+        t.trial.num_frames(), t.trial.rate, t.trial.units.c_str(), t.own_missing);
+    for (int j = 0; j < 3; ++j)
+      say(" %s |", t.file == kBalance     ? "(section 1)"
+                   : t.joint[j].empty()   ? "not found"
+                   : t.joints_by_position ? (t.joint[j] + " (by position)").c_str()
+                                          : t.joint[j].c_str());
+    say("\n");
+  }
+  say("\nGap patterns (each imposed with %d seeds on every target; a pattern longer than the "
+      "target contributes a random window of the target's length, a shorter one keeps its gap "
+      "lengths with starts scaled; edge gaps stay at the edges). \"never measured\": labels "
+      "with no sample at all, which are not occlusions and are left out; "
+      "btk/FunctionalWalk.c3d has only those (its 42 other markers are complete), so it "
+      "imposes nothing.\n\n%s\n",
+      kSeeds, pattern_table.c_str());
+  say("Methods: every method with its default options (auto: validation seed 1); %d scenarios "
+      "(%d targets × %d patterns × %d seeds). Errors: Euclidean distance in mm to the measured "
+      "(deleted) position.\n\n",
+      ns, nt, np, kSeeds);
+
+  // ------------------------------------------------------------ per-target tables
+  std::vector<std::vector<Ratio>> ratio_all(nt + 1, std::vector<Ratio>(nm * 5));
   for (int t = 0; t <= nt; ++t) {
     std::vector<Tally> all(nm), common(nm), bins(nm * 4);
     for (Tally& a : all) a.keep = true;
+    std::vector<Ratio>& ratio = ratio_all[t];  // [single][bin 0-3, 4 = all]
     std::vector<double> secs(nm, 0);
     std::vector<std::pair<double, std::pair<int, size_t>>> worst(nm, {-1.0, {0, 0}});
     int count = 0;
@@ -624,71 +1023,649 @@ void multigap() {
         for (int m = 0; m < nm; ++m)
           if (methods[m].in_common) everyone = everyone && std::isfinite(err[s * nm + m][k]);
         const int b = bin_of(removed[s].gap_length[k]);
+        const double ea = err[s * nm + auto_m][k];
         for (int m = 0; m < nm; ++m) {
           const double e = err[s * nm + m][k];
           all[m].add(e);
           bins[m * 4 + b].add(e);
           if (everyone) common[m].add(e);
           if (std::isfinite(e) && e > worst[m].first) worst[m] = {e, {s, k}};
+          if (m != auto_m) ratio[m * 5 + b].add(ea, e), ratio[m * 5 + 4].add(ea, e);
         }
       }
       for (int m = 0; m < nm; ++m) secs[m] += seconds[s * nm + m];
     }
     if (t < nt)
-      std::printf("### Target %s (%zu markers, %zu frames): %d scenarios\n\n",
-                  target_names[t].c_str(), targets[t].num_markers(), targets[t].num_frames(),
-                  count);
+      say("### Target %s (%zu markers, %zu frames): %d scenarios\n\n", targets[t].name.c_str(),
+          targets[t].trial.num_markers(), targets[t].trial.num_frames(), count);
     else
-      std::printf("### All targets pooled: %d scenarios\n\n", count);
-    std::printf(
-        "Removed samples: %ld (by gap length ≤ 10: %ld, 11–50: %ld, 51–200: %ld, > 200: "
+      say("### All targets pooled: %d scenarios\n\n", count);
+    say("Removed samples: %ld (by gap length ≤ 10: %ld, 11–50: %ld, 51–200: %ld, > 200: "
         "%ld); samples every method except pca R1 filled: %ld.\n\n",
         all[0].removed, bins[0].removed, bins[1].removed, bins[2].removed, bins[3].removed,
         common[0].removed);
-    std::printf(
-        "| method | filled | mean mm | median mm | max mm | mean on common | ≤ 10 | 11–50 "
+    say("| method | filled | mean mm | median mm | max mm | mean on common | ≤ 10 | 11–50 "
         "| 51–200 | > 200 | fill s |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int m = 0; m < nm; ++m) {
-      std::printf("| %s | %s | %s | %s | %s | %s |", methods[m].name.c_str(),
-                  all[m].share().c_str(), all[m].mean().c_str(), all[m].median().c_str(),
-                  all[m].filled ? fmt(all[m].max, "%.1f").c_str() : "–",
-                  methods[m].in_common ? common[m].mean().c_str() : "(not in set)");
+      say("| %s | %s | %s | %s | %s | %s |", methods[m].name.c_str(), all[m].share().c_str(),
+          all[m].mean().c_str(), all[m].median().c_str(),
+          all[m].filled ? fmt(all[m].max, "%.1f").c_str() : "–",
+          methods[m].in_common ? common[m].mean().c_str() : "(not in set)");
       for (int b = 0; b < 4; ++b)
-        std::printf(" %s (%s) |", bins[m * 4 + b].mean().c_str(), bins[m * 4 + b].share().c_str());
-      std::printf(" %.1f |\n", secs[m]);
+        say(" %s (%s) |", bins[m * 4 + b].mean().c_str(), bins[m * 4 + b].share().c_str());
+      say(" %.1f |\n", secs[m]);
     }
-    std::printf(
-        "\nBins: mean error in mm (share of the bin's samples filled). \"Common\": the "
-        "samples every method but pca R1 filled. Largest error per method:\n\n");
+    say("\nBins: mean error in mm (share of the bin's samples filled). \"Common\": the "
+        "samples every method but pca R1 filled.\n\n");
+    say("auto / single method on the samples both fill: ratio of the mean errors (auto mm / "
+        "single mm); the issue's target is ≤ 1.00 over all bins and ≤ 1.10 per bin.\n\n"
+        "| auto / … | all | ≤ 10 | 11–50 | 51–200 | > 200 | samples both fill |\n"
+        "|---|---|---|---|---|---|---|\n");
+    for (int m = 0; m < auto_m; ++m) {
+      say("| %s | %s |", methods[m].name.c_str(), ratio[m * 5 + 4].cell().c_str());
+      for (int b = 0; b < 4; ++b) say(" %s |", ratio[m * 5 + b].cell().c_str());
+      say(" %ld |\n", ratio[m * 5 + 4].n);
+      if (t == nt) continue;
+      const Ratio& r = ratio[m * 5 + 4];
+      const bool r1 = methods[m].o.method == Method::Pca && methods[m].o.strategy == Strategy::R1;
+      if (r.n >= kMinRatioSamples && !r1 && r.value() > worst_target_ratio_r2)
+        worst_target_ratio_r2 = r.value(),
+        worst_target_where_r2 = "auto / " + methods[m].name + ", " + targets[t].name;
+      if (r.n >= kMinRatioSamples) {
+        ++target_pairs;
+        target_pairs_over += r.value() > 1.0;
+        if (r.value() > worst_target_ratio)
+          worst_target_ratio = r.value(),
+          worst_target_where = "auto / " + methods[m].name + ", " + targets[t].name;
+      }
+      for (int b = 0; b < 4; ++b) {
+        const Ratio& rb = ratio[m * 5 + b];
+        if (rb.n < kMinRatioSamples) continue;
+        if (!r1 && rb.value() > worst_bin_ratio_r2)
+          worst_bin_ratio_r2 = rb.value(),
+          worst_bin_where_r2 =
+              "auto / " + methods[m].name + ", " + targets[t].name + ", " + kBinNames[b];
+        ++bin_pairs;
+        bin_pairs_over += rb.value() > 1.10;
+        if (rb.value() > worst_bin_ratio)
+          worst_bin_ratio = rb.value(), worst_bin_where = "auto / " + methods[m].name + ", " +
+                                                          targets[t].name + ", " + kBinNames[b];
+      }
+    }
+    say("\nLargest error per method:\n\n");
     for (int m = 0; m < nm; ++m) {
       if (worst[m].first < 0) continue;
       const int s = worst[m].second.first;
-      const auto [f, mk] = removed[s].samples[worst[m].second.second];
-      int measured = 0;
-      for (size_t ff = 0; ff < gapped[s].num_frames(); ++ff) measured += !gapped[s].missing(ff, mk);
-      std::printf(
-          "- %s: %.0f mm at frame %d of %s (gap of %d frames; marker measured in %d "
-          "frames; pattern %s, seed %u)\n",
-          methods[m].name.c_str(), worst[m].first, f,
-          targets[scenarios[s].target].markers[mk].c_str(),
-          removed[s].gap_length[worst[m].second.second], measured,
+      const size_t k = worst[m].second.second;
+      const auto [f, mk] = removed[s].samples[k];
+      int gone = 0;
+      for (const auto& sm : removed[s].samples) gone += sm.second == mk;
+      const Target& tg = targets[scenarios[s].target];
+      say("- %s: %.0f mm at frame %d of %s (gap of %d frames; marker measured in %ld frames; "
+          "pattern %s, seed %u)\n",
+          methods[m].name.c_str(), worst[m].first, f, tg.trial.markers[mk].c_str(),
+          removed[s].gap_length[k], static_cast<long>(tg.trial.num_frames()) - gone,
           patterns[scenarios[s].pattern].name.c_str(), scenarios[s].seed);
-      if (methods[m].o.method != Method::Auto) continue;
-      // What auto chose there, and what its self-validation expected.
-      for (const GapResult& g : auto_report[s].gaps)
-        if (g.gap.marker == mk && g.gap.start <= f && f <= g.gap.end)
-          for (const MethodScore& sc : g.expected)
-            if (sc.method == g.method)
-              std::printf(
-                  "  (auto chose %s; self-validation expected mean %.1f / max %.1f mm "
-                  "from %d simulated gaps of %d frames)\n",
-                  method_name(g.method), sc.mean_error * mm_per_unit(targets[0].units),
-                  sc.max_error * mm_per_unit(targets[0].units), sc.simulated, sc.length);
+      if (m != auto_m) continue;
+      const GapResult* g = auto_gap[s][removed[s].gap[k]];
+      if (!g) continue;
+      const MethodScore* sc = chosen_score(*g);
+      if (sc)
+        say("  (auto chose %s; self-validation expected mean %.1f / max %.1f mm from %d "
+            "simulated gaps of %d frames)\n",
+            method_name(g->method), sc->mean_error * mm_of(s), sc->max_error * mm_of(s),
+            sc->simulated, sc->length);
+      else
+        say("  (auto chose %s with no estimate)\n", method_name(g->method));
     }
-    std::printf("\n");
+    say("\n");
   }
-  std::printf(
-      "Why gaps stayed unfilled (all scenarios; gaps, not samples):\n\n"
+
+  // ------------------------------------------------------------ coverage
+  say("### Coverage\n\n"
+      "Share of the deleted samples auto fills, and of the samples pca (R2) fills with an "
+      "actual error under 10 mm (the issue's target: ≥ 95 %% of each).\n\n"
+      "| target | deleted | auto fills | pca fills | pca < 10 mm | auto fills of those | "
+      "auto fills, pca does not | some single method fills | auto fills of those |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
+  double worst_cov10 = 101, cov_all_pooled = kNaN, cov10_pooled = kNaN, cov_any_pooled = kNaN;
+  std::string worst_cov10_where;
+  for (int t = 0; t <= nt; ++t) {
+    long deleted = 0, auto_f = 0, pca_f = 0, pca10 = 0, auto_of10 = 0, auto_only = 0, any = 0,
+         auto_of_any = 0;
+    for (int s = 0; s < ns; ++s) {
+      if (t < nt && scenarios[s].target != t) continue;
+      for (size_t k = 0; k < removed[s].samples.size(); ++k) {
+        const double ea = err[s * nm + auto_m][k], ep = err[s * nm + pca_m][k];
+        ++deleted;
+        auto_f += std::isfinite(ea), pca_f += std::isfinite(ep);
+        if (std::isfinite(ep) && ep < 10) ++pca10, auto_of10 += std::isfinite(ea);
+        auto_only += std::isfinite(ea) && !std::isfinite(ep);
+        bool some = false;
+        for (int m = 0; m < auto_m; ++m) some = some || std::isfinite(err[s * nm + m][k]);
+        any += some, auto_of_any += some && std::isfinite(ea);
+      }
+    }
+    const double c10 = pca10 ? 100.0 * auto_of10 / pca10 : kNaN;
+    say("| %s | %ld | %.1f%% | %.1f%% | %ld | %s | %ld | %.1f%% | %s |\n",
+        t < nt ? targets[t].name.c_str() : "all pooled", deleted,
+        deleted ? 100.0 * auto_f / deleted : 0.0, deleted ? 100.0 * pca_f / deleted : 0.0, pca10,
+        fmt(c10, "%.1f%%").c_str(), auto_only, deleted ? 100.0 * any / deleted : 0.0,
+        fmt(any ? 100.0 * auto_of_any / any : kNaN, "%.1f%%").c_str());
+    if (t == nt) cov_any_pooled = any ? 100.0 * auto_of_any / any : kNaN;
+    if (t < nt && std::isfinite(c10) && c10 < worst_cov10)
+      worst_cov10 = c10, worst_cov10_where = targets[t].name;
+    if (t == nt) cov_all_pooled = deleted ? 100.0 * auto_f / deleted : kNaN, cov10_pooled = c10;
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ calibration
+  // Per target x bin, plus pooled rows; the paper protocol apart.
+  std::vector<Calibration> cal((nt + 1) * 5);  // [target or pooled][bin 0-3, 4 = all]
+  for (int s = 0; s < ns; ++s) {
+    for (size_t gi = 0; gi < removed[s].gaps.size(); ++gi) {
+      const GapResult* g = auto_gap[s][gi];
+      bool complete = false;
+      const double actual = gap_mean(err[s * nm + auto_m], gap_samples[s][gi], &complete);
+      if (!g || !g->filled || !std::isfinite(actual)) continue;
+      const MethodScore* sc = chosen_score(*g);
+      const double expected = sc ? sc->mean_error * mm_of(s) : kNaN;
+      const int n = static_cast<int>(gap_samples[s][gi].size());
+      const int b = bin_of(removed[s].gaps[gi].length());
+      for (int t : {scenarios[s].target, nt})
+        for (int bb : {b, 4}) cal[t * 5 + bb].add(actual, expected, n);
+    }
+  }
+  Calibration paper_cal;
+  for (const PaperRun& r : paper_runs) {
+    const Evaluation& e = r.ev[npm - 1];
+    if (!r.ok[npm - 1] || e.compared == 0) continue;
+    for (const GapResult& g : e.report.gaps) {
+      if (!g.filled) continue;
+      const MethodScore* sc = chosen_score(g);
+      paper_cal.add(e.mean_euclid,
+                    sc ? sc->mean_error * mm_per_unit(targets[r.target].trial.units) : kNaN,
+                    e.compared);
+    }
+  }
+  say("### Calibration of auto's expected error\n\n"
+      "Per filled gap: the actual mean error against the expected mean of the method auto "
+      "chose (its self-validation score; in mm). \"within\": actual within 0.5×–2× of "
+      "expected (target ≥ 80 %% of the gaps); \"> 3× + 2 mm\": share of the filled samples "
+      "that lie in gaps whose actual mean exceeds 3 × expected + 2 mm (target ≤ 1 %%). Gaps "
+      "auto filled with a method that has no estimate are counted apart.\n\n"
+      "| target | filled gaps | with estimate | within 0.5×–2× | actual > 2× expected | actual "
+      "< 0.5× expected | samples in gaps > 3× + 2 mm | median actual / expected | no estimate: "
+      "gaps (samples) |\n|---|---|---|---|---|---|---|---|---|\n");
+  auto cal_row = [&](const std::string& name, Calibration& c) {
+    say("| %s | %d | %d | %s | %s | %s | %s | %s | %d (%ld) |\n", name.c_str(), c.gaps, c.estimated,
+        fmt(c.within_share(), "%.1f%%").c_str(),
+        fmt(c.estimated ? 100.0 * c.under / c.estimated : kNaN, "%.1f%%").c_str(),
+        fmt(c.estimated ? 100.0 * c.over / c.estimated : kNaN, "%.1f%%").c_str(),
+        fmt(c.bad_share(), "%.2f%%").c_str(), c.median_ratio().c_str(), c.unestimated,
+        c.unestimated_samples);
+  };
+  for (int t = 0; t <= nt; ++t)
+    cal_row(t < nt ? targets[t].name : std::string("all pooled"), cal[t * 5 + 4]);
+  cal_row("paper protocol (below)", paper_cal);
+  say("\nPer gap-length bin (all targets pooled):\n\n"
+      "| gap length | filled gaps | with estimate | within 0.5×–2× | actual > 2× expected | "
+      "actual < 0.5× expected | samples in gaps > 3× + 2 mm | median actual / expected | no "
+      "estimate: gaps (samples) |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int b = 0; b < 4; ++b) cal_row(kBinNames[b], cal[nt * 5 + b]);
+  say("\nPer target and bin: within 0.5×–2× · samples in gaps > 3× + 2 mm (filled gaps with "
+      "an estimate):\n\n| target | ≤ 10 | 11–50 | 51–200 | > 200 |\n|---|---|---|---|---|\n");
+  for (int t = 0; t < nt; ++t) {
+    say("| %s |", targets[t].name.c_str());
+    for (int b = 0; b < 4; ++b) {
+      const Calibration& c = cal[t * 5 + b];
+      if (!c.estimated)
+        say(" – |");
+      else
+        say(" %s · %s (%d) |", fmt(c.within_share(), "%.0f%%").c_str(),
+            fmt(c.bad_share(), "%.1f%%").c_str(), c.estimated);
+    }
+    say("\n");
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ fills over 50 mm
+  struct BadGap {
+    int s;
+    size_t gi;
+    double actual;
+  };
+  std::vector<BadGap> bad_auto;
+  say("### Filled gaps with an actual mean error above 50 mm\n\n"
+      "Filled gaps (all samples filled) whose actual mean error exceeds 50 mm, per method "
+      "(target: none for auto); in brackets the gaps the method filled.\n\n| target |");
+  for (int m = 0; m < nm; ++m) say(" %s |", methods[m].name.c_str());
+  say("\n|---|");
+  for (int m = 0; m < nm; ++m) say("---|");
+  say("\n");
+  int auto_over50 = 0, auto_filled_gaps = 0;
+  for (int t = 0; t <= nt; ++t) {
+    std::vector<int> over(nm, 0), filled(nm, 0);
+    for (int s = 0; s < ns; ++s) {
+      if (t < nt && scenarios[s].target != t) continue;
+      for (size_t gi = 0; gi < removed[s].gaps.size(); ++gi)
+        for (int m = 0; m < nm; ++m) {
+          bool complete = false;
+          const double e = gap_mean(err[s * nm + m], gap_samples[s][gi], &complete);
+          if (!complete) continue;
+          ++filled[m];
+          if (e > 50) {
+            ++over[m];
+            if (m == auto_m && t == nt) bad_auto.push_back({s, gi, e});
+          }
+        }
+    }
+    say("| %s |", t < nt ? targets[t].name.c_str() : "all pooled");
+    for (int m = 0; m < nm; ++m) say(" %d (%d) |", over[m], filled[m]);
+    say("\n");
+    if (t == nt) auto_over50 = over[auto_m], auto_filled_gaps = filled[auto_m];
+  }
+  // The worst per target x pattern (the very worst are all of one kind).
+  std::sort(bad_auto.begin(), bad_auto.end(), [&](const BadGap& a, const BadGap& b) {
+    const Scenario &x = scenarios[a.s], &y = scenarios[b.s];
+    if (x.target != y.target) return x.target < y.target;
+    if (x.pattern != y.pattern) return x.pattern < y.pattern;
+    return a.actual > b.actual;
+  });
+  std::vector<BadGap> listed;
+  std::vector<int> listed_count;
+  for (const BadGap& b : bad_auto) {
+    if (!listed.empty() && scenarios[listed.back().s].target == scenarios[b.s].target &&
+        scenarios[listed.back().s].pattern == scenarios[b.s].pattern) {
+      ++listed_count.back();
+      continue;
+    }
+    listed.push_back(b), listed_count.push_back(1);
+  }
+  say("\nauto's worst gap per target and pattern (\"gaps\": how many of that pair's gaps are "
+      "above 50 mm; \"measured\": frames the marker is measured in that scenario; "
+      "\"expected\": the chosen method's expected mean from N simulated gaps of L frames; "
+      "the last columns: the same gap's actual mean with single methods, – where it left the "
+      "gap unfilled):\n\n"
+      "| target | pattern, seed | gaps | marker | frames (length) | where | measured | auto "
+      "chose | expected mm (N × L) | actual mm | pca | local | blend | best single |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (size_t i = 0; i < listed.size(); ++i) {
+    const int s = listed[i].s;
+    const size_t gi = listed[i].gi;
+    const Gap& gap = removed[s].gaps[gi];
+    const Target& tg = targets[scenarios[s].target];
+    int gone = 0;
+    for (const auto& sm : removed[s].samples) gone += sm.second == gap.marker;
+    const GapResult* g = auto_gap[s][gi];
+    const MethodScore* sc = g ? chosen_score(*g) : nullptr;
+    std::string best = "–";
+    double best_e = kNaN;
+    for (int m = 0; m < auto_m; ++m) {
+      bool complete = false;
+      const double e = gap_mean(err[s * nm + m], gap_samples[s][gi], &complete);
+      if (complete && !(e >= best_e)) best_e = e, best = methods[m].name;
+    }
+    auto single = [&](int m) {
+      bool complete = false;
+      const double e = gap_mean(err[s * nm + m], gap_samples[s][gi], &complete);
+      return complete ? fmt(e, "%.1f") : std::string("–");
+    };
+    say("| %s | %s, %u | %d | %s | %d–%d (%d) | %s | %ld | %s | %s | %.1f | %s | %s | %s | %s "
+        "%s |\n",
+        tg.name.c_str(), patterns[scenarios[s].pattern].name.c_str(), scenarios[s].seed,
+        listed_count[i], tg.trial.markers[gap.marker].c_str(), gap.start, gap.end, gap.length(),
+        where_of(gap), static_cast<long>(tg.trial.num_frames()) - gone,
+        g ? method_name(g->method) : "?",
+        sc ? (fmt(sc->mean_error * mm_of(s), "%.1f") + " (" + std::to_string(sc->simulated) +
+              " × " + std::to_string(sc->length) + ")")
+                 .c_str()
+           : "none",
+        listed[i].actual, single(pca_m).c_str(), single(local_m).c_str(), single(blend_m).c_str(),
+        best.c_str(), fmt(best_e, "%.1f").c_str());
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ where auto goes wrong
+  // Per gap auto filled: the best single method that filled the whole gap
+  // (an oracle); auto's excess = samples x (auto mean - best mean).
+  struct Why {
+    int gaps = 0, wrong = 0;
+    double excess = 0, samples = 0, auto_sum = 0, best_sum = 0;
+    std::map<std::string, int> better;
+  };
+  std::map<std::string, Why> by_choice, by_situation, by_cause;
+  long pca_no_estimate = 0, local_no_estimate = 0, blend_no_estimate = 0, total_no_estimate = 0,
+       total_fills_alone = 0, paper_no_estimate = 0, paper_fills_alone = 0;
+  double total_excess = 0, oracle_sum = 0, auto_sum_all = 0, oracle_n = 0;
+  for (int s = 0; s < ns; ++s)
+    for (size_t gi = 0; gi < removed[s].gaps.size(); ++gi) {
+      const GapResult* g = auto_gap[s][gi];
+      bool complete = false;
+      const double ea = gap_mean(err[s * nm + auto_m], gap_samples[s][gi], &complete);
+      if (!g || !g->filled || !complete) continue;
+      double best_e = kNaN;
+      std::string best;
+      for (int m = 0; m < auto_m; ++m) {
+        bool c = false;
+        const double e = gap_mean(err[s * nm + m], gap_samples[s][gi], &c);
+        if (c && !(e >= best_e)) best_e = e, best = methods[m].name;
+      }
+      if (!std::isfinite(best_e)) continue;
+      const double n = static_cast<double>(gap_samples[s][gi].size());
+      int best_m = -1;
+      for (int m = 0; m < auto_m; ++m)
+        if (methods[m].name == best) best_m = m;
+      const Gap& gap = removed[s].gaps[gi];
+      const MethodScore* sc = chosen_score(*g);
+      const bool wrong = ea > 2 * best_e && ea > best_e + 2;
+      const double excess = n * std::max(0.0, ea - best_e);
+      total_excess += excess, oracle_sum += n * best_e, auto_sum_all += n * ea, oracle_n += n;
+      const std::string edge = gap.at_start || gap.at_end ? "edge gap" : "interior gap";
+      const std::string est = !sc                         ? "no estimate"
+                              : sc->length < gap.length() ? "estimated on shorter simulated gaps"
+                                                          : "estimated at the gap's length";
+      if (wrong) {
+        // Why validation did not lead auto to the better method.
+        const bool candidate = !(methods[best_m].o.method == Method::Pca &&
+                                 methods[best_m].o.strategy == Strategy::R1);
+        const MethodScore* bs = nullptr;
+        for (const MethodScore& x : g->expected)
+          if (candidate && x.method == methods[best_m].o.method && x.simulated > 0) bs = &x;
+        const std::string cause =
+            !candidate ? "the better method is not an auto candidate (pca R1)"
+            : !bs      ? "the better method had no estimate for this gap"
+            : !sc      ? "auto's pick had no estimate, the better method had one"
+            : bs->mean_error < sc->mean_error
+                ? "the better method had the lower estimate (the preference for the model "
+                  "average kept auto's pick)"
+                : "validation ranked the better method worse (estimates misleading)";
+        Why& w = by_cause[cause];
+        ++w.gaps, ++w.wrong, w.excess += excess, w.samples += n;
+        w.auto_sum += n * ea, w.best_sum += n * best_e;
+        ++w.better[best];
+      }
+      for (auto* table : {&by_choice, &by_situation}) {
+        std::vector<std::string> keys;
+        if (table == &by_choice)
+          keys = {method_name(g->method)};
+        else
+          keys = {edge, est, std::string("length ") + kBinNames[bin_of(gap.length())]};
+        for (const std::string& key : keys) {
+          Why& w = (*table)[key];
+          ++w.gaps, w.wrong += wrong, w.excess += excess, w.samples += n;
+          w.auto_sum += n * ea, w.best_sum += n * best_e;
+          if (wrong) ++w.better[best];
+        }
+      }
+    }
+  say("### Where auto's choice goes wrong\n\n"
+      "Per gap auto filled, the best single method on that gap (the lowest actual mean "
+      "among the single methods that filled all of it: an oracle). \"Wrong pick\": auto's "
+      "actual mean is over 2× the best and over it by more than 2 mm. \"Share of excess\": "
+      "share of auto's summed excess error over the oracle (samples × mm) in that row. Over "
+      "all such gaps, auto's mean is %s mm and the oracle's %s mm.\n\n",
+      fmt(oracle_n ? auto_sum_all / oracle_n : kNaN).c_str(),
+      fmt(oracle_n ? oracle_sum / oracle_n : kNaN).c_str());
+  std::vector<std::string> order_of_keys = {"interior gap", "edge gap",
+                                            "estimated at the gap's length",
+                                            "estimated on shorter simulated gaps", "no estimate"};
+  for (const char* b : kBinNames) order_of_keys.push_back(std::string("length ") + b);
+  auto why_table = [&](const char* head, std::map<std::string, Why>& table) {
+    say("| %s | gaps | wrong picks | auto mean mm | oracle mean mm | share of excess | better "
+        "method of the wrong picks |\n|---|---|---|---|---|---|---|\n",
+        head);
+    std::vector<std::string> keys;
+    for (const std::string& k : order_of_keys)
+      if (table.count(k)) keys.push_back(k);
+    for (const auto& kv : table)
+      if (std::find(keys.begin(), keys.end(), kv.first) == keys.end()) keys.push_back(kv.first);
+    for (const std::string& key : keys) {
+      Why& w = table[key];
+      std::vector<std::pair<int, std::string>> order;
+      for (const auto& [name, n] : w.better) order.push_back({-n, name});
+      std::sort(order.begin(), order.end());
+      std::string line;
+      for (const auto& [n, name] : order)
+        line += (line.empty() ? "" : ", ") + name + " " + std::to_string(-n);
+      say("| %s | %d | %d | %s | %s | %s | %s |\n", key.c_str(), w.gaps, w.wrong,
+          fmt(w.samples ? w.auto_sum / w.samples : kNaN).c_str(),
+          fmt(w.samples ? w.best_sum / w.samples : kNaN).c_str(),
+          fmt(total_excess > 0 ? 100.0 * w.excess / total_excess : kNaN, "%.1f%%").c_str(),
+          line.c_str());
+    }
+    say("\n");
+  };
+  why_table("auto chose", by_choice);
+  why_table("gap situation", by_situation);
+  say("The wrong picks by cause (from auto's own per-candidate estimates for the gap):\n\n");
+  why_table("cause", by_cause);
+
+  // One candidate set (issue 12): per single method, the gaps it fills when
+  // run alone, and how many of those auto's report gives it no estimate for.
+  say("Candidates without an estimate: per single method, the gaps it fills when run alone, "
+      "and how many of them auto's report has no estimate for (no MethodScore with simulated "
+      "> 0 for that method; the issue asks for none).\n\n"
+      "| method | gaps it fills alone | auto has no estimate for it | share | paper protocol: "
+      "deletions it fills alone | auto has no estimate for it |\n|---|---|---|---|---|---|\n");
+  for (int m = 0; m < auto_m; ++m) {
+    if (methods[m].o.method == Method::Pca && methods[m].o.strategy == Strategy::R1) continue;
+    long fills = 0, missing_estimate = 0;
+    for (int s = 0; s < ns; ++s)
+      for (size_t gi = 0; gi < removed[s].gaps.size(); ++gi) {
+        bool complete = false;
+        gap_mean(err[s * nm + m], gap_samples[s][gi], &complete);
+        if (!complete) continue;
+        ++fills;
+        const GapResult* g = auto_gap[s][gi];
+        bool has = false;
+        if (g)
+          for (const MethodScore& x : g->expected)
+            has = has || (x.method == methods[m].o.method && x.simulated > 0);
+        missing_estimate += !has;
+      }
+    long paper_fills = 0, paper_missing = 0;
+    for (const PaperRun& r : paper_runs) {
+      int pm = -1;
+      for (int k = 0; k < npm; ++k)
+        if (paper_m[k].name == methods[m].name) pm = k;
+      if (pm < 0 || !r.ok[pm] || r.ev[pm].compared == 0 || r.ev[pm].unfilled > 0) continue;
+      ++paper_fills;
+      bool has = false;
+      if (r.ok[npm - 1])
+        for (const GapResult& g : r.ev[npm - 1].report.gaps)
+          for (const MethodScore& x : g.expected)
+            has = has || (x.method == methods[m].o.method && x.simulated > 0);
+      paper_missing += !has;
+    }
+    const bool in_paper = std::any_of(paper_m.begin(), paper_m.end(), [&](const MultiMethod& p) {
+      return p.name == methods[m].name;
+    });
+    say("| %s | %ld | %ld | %s | %s | %s |\n", methods[m].name.c_str(), fills, missing_estimate,
+        fmt(fills ? 100.0 * missing_estimate / fills : kNaN, "%.1f%%").c_str(),
+        in_paper ? std::to_string(paper_fills).c_str() : "– (an end gap)",
+        in_paper ? std::to_string(paper_missing).c_str() : "");
+    paper_no_estimate += paper_missing, paper_fills_alone += paper_fills;
+    if (methods[m].o.method == Method::Pca) pca_no_estimate = missing_estimate;
+    if (methods[m].o.method == Method::Local) local_no_estimate = missing_estimate;
+    if (methods[m].o.method == Method::Blend) blend_no_estimate = missing_estimate;
+    total_no_estimate += missing_estimate, total_fills_alone += fills;
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ stability
+  double worst_vspread = -1, worst_ispread = -1;
+  std::string worst_vspread_where, worst_ispread_where;
+  auto spread = [](const std::vector<double>& v) {
+    double lo = kNaN, hi = kNaN;
+    for (double x : v)
+      if (std::isfinite(x)) lo = !(x >= lo) ? x : lo, hi = !(x <= hi) ? x : hi;
+    return lo > 0 ? 100.0 * (hi / lo - 1) : kNaN;
+  };
+  say("### Stability over seeds\n\n");
+  if (stability) {
+    say("Same imposed gaps (imposition seed 1, every pattern), auto run with validation seed "
+        "(`--seed`) 1–5: auto's mean error per target (mm, on the samples it filled). Spread: "
+        "largest / smallest − 1 (target ≤ 10 %%); also the share of the deleted samples filled "
+        "(smallest–largest over the seeds) and the spread of the means on the samples all five "
+        "runs fill.\n\n"
+        "| target | seed 1 | seed 2 | seed 3 | seed 4 | seed 5 | spread | filled | spread on "
+        "common |\n|---|---|---|---|---|---|---|---|---|\n");
+    for (int t = 0; t < nt; ++t) {
+      std::vector<double> means, common_means;
+      std::vector<Tally> common(kValidationSeeds);
+      double lo = kNaN, hi = kNaN;
+      for (int v = 0; v < kValidationSeeds; ++v) {
+        Tally tl;
+        for (int s = 0; s < ns; ++s)
+          if (scenarios[s].target == t && scenarios[s].seed == 1)
+            for (float e : stab_err[s * kValidationSeeds + v]) tl.add(e);
+        means.push_back(tl.mean_value());
+        const double share = tl.removed ? 100.0 * tl.filled / tl.removed : kNaN;
+        lo = !(share >= lo) ? share : lo, hi = !(share <= hi) ? share : hi;
+      }
+      for (int s = 0; s < ns; ++s) {
+        if (scenarios[s].target != t || scenarios[s].seed != 1) continue;
+        for (size_t k = 0; k < removed[s].samples.size(); ++k) {
+          bool all = true;
+          for (int v = 0; v < kValidationSeeds; ++v)
+            all = all && std::isfinite(stab_err[s * kValidationSeeds + v][k]);
+          if (!all) continue;
+          for (int v = 0; v < kValidationSeeds; ++v)
+            common[v].add(stab_err[s * kValidationSeeds + v][k]);
+        }
+      }
+      for (const Tally& c : common) common_means.push_back(c.mean_value());
+      const double sp = spread(means);
+      say("| %s |", targets[t].name.c_str());
+      for (double m : means) say(" %s |", fmt(m).c_str());
+      say(" %s | %s–%s | %s |\n", fmt(sp, "%.0f%%").c_str(), fmt(lo, "%.1f%%").c_str(),
+          fmt(hi, "%.1f%%").c_str(), fmt(spread(common_means), "%.0f%%").c_str());
+      if (std::isfinite(sp) && sp > worst_vspread)
+        worst_vspread = sp, worst_vspread_where = targets[t].name;
+    }
+    say("\n");
+  }
+  say("Imposition seeds 1–%d (different gaps each; auto with validation seed 1): mean error "
+      "per target and seed (mm); the spreads of pca and blend show how much of it is the "
+      "gaps, not auto's choice.\n\n| target |",
+      kSeeds);
+  for (int k = 1; k <= kSeeds; ++k) say(" auto, seed %d |", k);
+  say(" auto spread | pca spread | blend spread |\n|---|");
+  for (int k = 0; k < kSeeds + 3; ++k) say("---|");
+  say("\n");
+  for (int t = 0; t < nt; ++t) {
+    std::vector<std::vector<double>> means(nm);
+    for (int k = 1; k <= kSeeds; ++k)
+      for (int m : {auto_m, pca_m, blend_m}) {
+        Tally tl;
+        for (int s = 0; s < ns; ++s)
+          if (scenarios[s].target == t && static_cast<int>(scenarios[s].seed) == k)
+            for (float e : err[s * nm + m]) tl.add(e);
+        means[m].push_back(tl.mean_value());
+      }
+    say("| %s |", targets[t].name.c_str());
+    for (double m : means[auto_m]) say(" %s |", fmt(m).c_str());
+    const double sp = spread(means[auto_m]);
+    say(" %s | %s | %s |\n", fmt(sp, "%.0f%%").c_str(), fmt(spread(means[pca_m]), "%.0f%%").c_str(),
+        fmt(spread(means[blend_m]), "%.0f%%").c_str());
+    if (std::isfinite(sp) && sp > worst_ispread)
+      worst_ispread = sp, worst_ispread_where = targets[t].name;
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ paper protocol, unseen
+  say("### Paper protocol on the gap-free targets other than the balance trial\n\n"
+      "One marker (knee / shoulder / wrist, see the targets table) deleted from N %% of the "
+      "trial on to its end (Federolf 2013's protocol; N %% kept); linear and spline cannot "
+      "fill an end gap. Mean Euclidean error (mm) over the deleted frames, averaged over the "
+      "trial × marker deletions that method filled (the issue's target for auto: ≤ 8 / 8 / "
+      "1.7 mm at 10 / 50 / 90 %% kept, and no worse than the better of pca and local).\n\n"
+      "| method | 10 %% kept | 50 %% kept | 90 %% kept | deletions unfilled | deleted samples "
+      "filled |\n|---|---|---|---|---|---|\n");
+  std::vector<std::vector<double>> paper_mean(npm, std::vector<double>(3, kNaN));
+  // auto against the better of pca and local, per deletion, on the deletions
+  // auto and at least one of them fill.
+  double vs_auto[3], vs_best[3];
+  int vs_n[3];
+  for (int k = 0; k < 3; ++k) {
+    double sa = 0, sb = 0;
+    int n = 0;
+    for (const PaperRun& r : paper_runs) {
+      if (r.keep_pct != kKeepPct[k]) continue;
+      auto full = [&](int m) {
+        const Evaluation& e = r.ev[m];
+        return r.ok[m] && e.compared > 0 && e.unfilled == 0 ? e.mean_euclid : kNaN;
+      };
+      const double a = full(npm - 1), p = full(0), l = full(1);
+      const double b = std::isfinite(p) && std::isfinite(l) ? std::min(p, l)
+                       : std::isfinite(p)                   ? p
+                                                            : l;
+      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      sa += a, sb += b, ++n;
+    }
+    vs_auto[k] = n ? sa / n : kNaN, vs_best[k] = n ? sb / n : kNaN, vs_n[k] = n;
+  }
+  double paper_cov = kNaN;
+  for (int m = 0; m < npm; ++m) {
+    int unfilled = 0, total = 0;
+    long compared = 0, deleted = 0;
+    say("| %s |", paper_m[m].name.c_str());
+    for (int k = 0; k < 3; ++k) {
+      double sum = 0;
+      int n = 0;
+      for (const PaperRun& r : paper_runs) {
+        if (r.keep_pct != kKeepPct[k]) continue;
+        ++total;
+        const Evaluation& e = r.ev[m];
+        compared += e.compared, deleted += e.compared + e.unfilled;
+        if (!r.ok[m] || e.compared == 0 || e.unfilled > 0) {
+          ++unfilled;
+          continue;
+        }
+        sum += e.mean_euclid, ++n;
+      }
+      paper_mean[m][k] = n ? sum / n : kNaN;
+      say(" %s |", fmt(paper_mean[m][k]).c_str());
+    }
+    say(" %d of %d | %s |\n", unfilled, total,
+        fmt(deleted ? 100.0 * compared / deleted : kNaN, "%.1f%%").c_str());
+    if (m == npm - 1) paper_cov = deleted ? 100.0 * compared / deleted : kNaN;
+  }
+  say("\nauto against the better of pca and local per deletion, on the deletions auto and "
+      "at least one of them fill: ");
+  for (int k = 0; k < 3; ++k)
+    say("%s%d %% kept: auto %s, better of pca and local %s (%d deletions)", k ? "; " : "",
+        kKeepPct[k], fmt(vs_auto[k]).c_str(), fmt(vs_best[k]).c_str(), vs_n[k]);
+  say(".\n");
+  say("\nPer deletion (auto: chosen method, expected mean → actual mean; others: actual mean, "
+      "mm):\n\n| target | marker | kept | auto | pca (R2) | local | blend | rigid | pattern |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
+  for (const PaperRun& r : paper_runs) {
+    const Target& tg = targets[r.target];
+    const Evaluation& ea = r.ev[npm - 1];
+    std::string a = "–";
+    if (r.ok[npm - 1] && !ea.report.gaps.empty()) {
+      const GapResult& g = ea.report.gaps.front();
+      const MethodScore* sc = chosen_score(g);
+      a = g.filled ? std::string(method_name(g.method)) + ", " +
+                         (sc ? fmt(sc->mean_error * mm_per_unit(tg.trial.units), "%.1f")
+                             : std::string("no estimate")) +
+                         " → " + fmt(ea.mean_euclid, "%.2f")
+                   : "unfilled";
+    }
+    say("| %s | %s (%s) | %d %% | %s |", tg.name.c_str(), tg.joint[r.joint].c_str(),
+        kJoints[r.joint], r.keep_pct, a.c_str());
+    for (int m = 0; m < npm - 1; ++m) {
+      const Evaluation& e = r.ev[m];
+      say(" %s |", r.ok[m] && e.compared > 0 && e.unfilled == 0 ? fmt(e.mean_euclid).c_str() : "–");
+    }
+    say("\n");
+  }
+  say("\n");
+
+  // ------------------------------------------------------------ unfilled reasons, choices
+  say("Why gaps stayed unfilled (all scenarios; gaps, not samples):\n\n"
       "| method | unfilled gaps | reasons |\n|---|---|---|\n");
   for (int m = 0; m < nm; ++m) {
     std::map<std::string, int> total;
@@ -701,74 +1678,88 @@ void multigap() {
     std::string line;
     for (const auto& [n, r] : order)
       line += (line.empty() ? "" : "; ") + r + " (" + std::to_string(-n) + ")";
-    std::printf("| %s | %d | %s |\n", methods[m].name.c_str(), sum, line.c_str());
+    say("| %s | %d | %s |\n", methods[m].name.c_str(), sum, line.c_str());
   }
-  std::printf("\n");
-  // Calibration of auto's predicted error: per filled gap with a validated
-  // score for the chosen method, the true mean error over the gap against
-  // the predicted mean and max (self-validation).
-  {
-    int auto_m = -1;
-    for (int m = 0; m < nm; ++m)
-      if (methods[m].o.method == Method::Auto) auto_m = m;
-    std::vector<int> n(5, 0), under_max(5, 0), under_2mean(5, 0);
-    std::vector<std::vector<double>> ratio(5);
-    for (int s = 0; s < ns && auto_m >= 0; ++s) {
-      std::map<std::pair<int, int>, double> e;  // (marker, frame) -> error mm
-      for (size_t k = 0; k < removed[s].samples.size(); ++k)
-        e[{removed[s].samples[k].second, removed[s].samples[k].first}] = err[s * nm + auto_m][k];
-      const double mm = mm_per_unit(targets[scenarios[s].target].units);
-      for (const GapResult& g : auto_report[s].gaps) {
-        if (!g.filled) continue;
-        const MethodScore* sc = nullptr;
-        for (const MethodScore& x : g.expected)
-          if (x.method == g.method && x.simulated > 0) sc = &x;
-        if (!sc) continue;
-        double sum = 0;
-        int cnt = 0;
-        for (int f = g.gap.start; f <= g.gap.end; ++f) {
-          auto it = e.find({g.gap.marker, f});
-          if (it != e.end() && std::isfinite(it->second)) sum += it->second, ++cnt;
-        }
-        if (cnt == 0) continue;
-        const double truth = sum / cnt;
-        for (int b : {bin_of(g.gap.length()), 4}) {
-          ++n[b];
-          under_max[b] += truth <= sc->max_error * mm;
-          under_2mean[b] += truth <= 2 * sc->mean_error * mm;
-          if (sc->mean_error > 0) ratio[b].push_back(truth / (sc->mean_error * mm));
-        }
-      }
-    }
-    std::printf(
-        "Calibration of auto's expected error (filled gaps with a validated score; true "
-        "mean error of the gap against the prediction):\n\n| gap length | gaps | true mean "
-        "≤ predicted max | true mean ≤ 2 × predicted mean | median true / predicted "
-        "mean |\n|---|---|---|---|---|\n");
-    const char* names[] = {kBinNames[0], kBinNames[1], kBinNames[2], kBinNames[3], "all"};
-    for (int b = 0; b < 5; ++b) {
-      std::vector<double>& r = ratio[b];
-      std::sort(r.begin(), r.end());
-      std::printf("| %s | %d | %.1f%% | %.1f%% | %s |\n", names[b], n[b],
-                  n[b] ? 100.0 * under_max[b] / n[b] : 0.0,
-                  n[b] ? 100.0 * under_2mean[b] / n[b] : 0.0,
-                  r.empty() ? "–" : fmt(r[r.size() / 2], "%.2f").c_str());
-    }
-    std::printf("\n");
-  }
-  // What auto picked, per gap-length bin (gaps, not samples).
+  say("\n");
   std::vector<std::map<std::string, int>> picks(4);
   for (int s = 0; s < ns; ++s)
     for (const GapResult& g : auto_report[s].gaps)
       ++picks[bin_of(g.gap.length())][g.filled ? method_name(g.method) : "unfilled"];
-  std::printf("auto's choice per gap (all scenarios):\n\n| gap length | choices |\n|---|---|\n");
+  say("auto's choice per gap (all scenarios):\n\n| gap length | choices |\n|---|---|\n");
   for (int b = 0; b < 4; ++b) {
     std::string line;
     for (const auto& [name, n] : picks[b])
       line += (line.empty() ? "" : ", ") + name + " " + std::to_string(n);
-    std::printf("| %s | %s |\n", kBinNames[b], line.c_str());
+    say("| %s | %s |\n", kBinNames[b], line.c_str());
   }
-  std::printf("\n");
+  say("\n");
+
+  // ------------------------------------------------------------ summary, printed first
+  std::string rest = g_out.substr(summary_at);
+  g_out.resize(summary_at);
+  const Calibration& pooled = cal[nt * 5 + 4];
+  auto yes = [](bool ok) { return ok ? "yes" : "**no**"; };
+  const double* pa = paper_mean[npm - 1].data();
+  say("### Targets vs today\n\n"
+      "Issue 12's targets for this benchmark, and what today's auto reaches (details in the "
+      "tables below). Ratio cells count only target × method (× bin) pairs with at least %ld "
+      "samples both fill.\n\n| target | today | met |\n|---|---|---|\n",
+      kMinRatioSamples);
+  say("| auto / single method ≤ 1.00 per target, every single method | worst %s (%s); %d of %d "
+      "target × method pairs above 1.00; without pca R1 (not an auto candidate) worst %s (%s) "
+      "| %s |\n",
+      fmt(worst_target_ratio).c_str(), worst_target_where.c_str(), target_pairs_over, target_pairs,
+      fmt(worst_target_ratio_r2).c_str(), worst_target_where_r2.c_str(),
+      yes(target_pairs_over == 0 && target_pairs > 0));
+  say("| auto / single method ≤ 1.10 per gap-length bin | worst %s (%s); %d of %d target × "
+      "method × bin cells above 1.10; without pca R1 worst %s (%s) | %s |\n",
+      fmt(worst_bin_ratio).c_str(), worst_bin_where.c_str(), bin_pairs_over, bin_pairs,
+      fmt(worst_bin_ratio_r2).c_str(), worst_bin_where_r2.c_str(),
+      yes(bin_pairs_over == 0 && bin_pairs > 0));
+  say("| auto fills ≥ 95 %% of the samples pca fills with an error under 10 mm | %s pooled; "
+      "lowest %s (%s) | %s |\n",
+      fmt(cov10_pooled, "%.1f%%").c_str(), fmt(worst_cov10, "%.1f%%").c_str(),
+      worst_cov10_where.c_str(), yes(worst_cov10 >= 95));
+  say("| auto fills ≥ 95 %% of all deleted samples, per protocol | transplant %s (%s of the "
+      "samples some single method fills); paper protocol %s | %s |\n",
+      fmt(cov_all_pooled, "%.1f%%").c_str(), fmt(cov_any_pooled, "%.1f%%").c_str(),
+      fmt(paper_cov, "%.1f%%").c_str(), yes(cov_all_pooled >= 95 && paper_cov >= 95));
+  say("| ≥ 80 %% of filled gaps within 0.5×–2× of expected | %s pooled (%d gaps with an "
+      "estimate; %d without); paper protocol %s | %s |\n",
+      fmt(pooled.within_share(), "%.1f%%").c_str(), pooled.estimated, pooled.unestimated,
+      fmt(paper_cal.within_share(), "%.1f%%").c_str(),
+      yes(pooled.within_share() >= 80 && paper_cal.within_share() >= 80));
+  say("| ≤ 1 %% of filled samples in gaps > 3× expected + 2 mm | %s pooled; paper protocol "
+      "%s | %s |\n",
+      fmt(pooled.bad_share(), "%.2f%%").c_str(), fmt(paper_cal.bad_share(), "%.2f%%").c_str(),
+      yes(pooled.bad_share() <= 1 && paper_cal.bad_share() <= 1));
+  say("| one candidate set: every method that fills a gap alone has an estimate in auto's "
+      "report | %ld of %ld (gap, method) pairs without one (pca %ld, local %ld, blend %ld); "
+      "paper protocol %ld of %ld | %s |\n",
+      total_no_estimate, total_fills_alone, pca_no_estimate, local_no_estimate, blend_no_estimate,
+      paper_no_estimate, paper_fills_alone, yes(total_no_estimate == 0 && paper_no_estimate == 0));
+  say("| no filled gap with an actual mean error above 50 mm | %d of %d filled gaps | %s |\n",
+      auto_over50, auto_filled_gaps, yes(auto_over50 == 0));
+  say("| paper protocol, auto ≤ 8 / 8 / 1.7 mm at 10 / 50 / 90 %% kept | %s / %s / %s | %s "
+      "|\n",
+      fmt(pa[0]).c_str(), fmt(pa[1]).c_str(), fmt(pa[2]).c_str(),
+      yes(pa[0] <= 8 && pa[1] <= 8 && pa[2] <= 1.7));
+  bool vs_ok = true;
+  for (int k = 0; k < 3; ++k) vs_ok = vs_ok && !(vs_auto[k] > vs_best[k]);
+  say("| paper protocol, auto ≤ the better of pca and local (per deletion, where one of them "
+      "fills) | auto %s / %s / %s against %s / %s / %s | %s |\n",
+      fmt(vs_auto[0]).c_str(), fmt(vs_auto[1]).c_str(), fmt(vs_auto[2]).c_str(),
+      fmt(vs_best[0]).c_str(), fmt(vs_best[1]).c_str(), fmt(vs_best[2]).c_str(), yes(vs_ok));
+  if (stability)
+    say("| auto's mean per target varies ≤ 10 %% over seeds 1–5 | validation seeds: worst %s "
+        "(%s); imposition seeds: worst %s (%s) | %s |\n",
+        fmt(worst_vspread, "%.0f%%").c_str(), worst_vspread_where.c_str(),
+        fmt(worst_ispread, "%.0f%%").c_str(), worst_ispread_where.c_str(),
+        yes(worst_vspread <= 10));
+  say("\n");
+  g_out += rest;
+  std::fwrite(g_out.data(), 1, g_out.size(), stdout);
+  g_out.clear();
 }
 
 }  // namespace
@@ -787,11 +1778,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s done at %.1f s\n", what,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   };
+  // GAPLESS_BENCH_ONLY=paper stops after section 1 (for quick iterations on
+  // the method); GAPLESS_BENCH_ONLY=3 runs section 3 alone.
+  const char* only_env = std::getenv("GAPLESS_BENCH_ONLY");
+  const std::string only = only_env ? only_env : "";
+  if (only == "3") {
+    multigap();
+    lap("multi-gap");
+    return 0;
+  }
   paper_protocol(*balance);
   lap("paper protocol");
-  // GAPLESS_BENCH_ONLY=paper stops here (for quick iterations on the method).
-  const char* only = std::getenv("GAPLESS_BENCH_ONLY");
-  if (only && std::string(only) == "paper") return 0;
+  if (only == "paper") return 0;
   std::printf("## 2. Figures 4, 6, 7 of Federolf (2013) on the balance trial\n\n");
   figure4(*balance, out_dir);
   lap("figure 4");
