@@ -54,6 +54,18 @@ export async function launch({ serviceWorkers = 'allow', viewport = { width: 128
   };
 }
 
+// Polls canvasCoverage until more than `min` pixels are drawn (a frame is
+// drawn on the next animation frame, later on a loaded machine). -> the
+// last coverage, whether or not it got there.
+export async function waitForCoverage(page, min, selector = '[data-testid=viewer]', timeout = 15000) {
+  const end = Date.now() + timeout;
+  for (;;) {
+    const cov = await canvasCoverage(page, selector);
+    if (cov.differ > min || Date.now() > end) return cov;
+    await page.waitForTimeout(100);
+  }
+}
+
 // Fraction of the canvas's pixels that differ from its background colour
 // (read back through a 2D canvas; the WebGL context keeps its buffer).
 export async function canvasCoverage(page, selector = '[data-testid=viewer]') {
@@ -74,10 +86,84 @@ export async function canvasCoverage(page, selector = '[data-testid=viewer]') {
   }, selector);
 }
 
+const STATUS = '[data-testid=status]';
+
 export async function statusText(page) {
-  return (await page.textContent('[data-testid=status]')).trim();
+  return (await page.textContent(STATUS)).trim();
 }
 
+// A wait on the status text alone can be answered by the text the previous
+// step left there (issue 11 item 13): the page numbers every open, fill and
+// batch, and the status element says which request its text belongs to
+// (data-request; 0 is the engine starting) and how far it got (data-state:
+// busy, done, error or cancelled). Read statusRequest() before an action,
+// then wait for a request after it.
+export const FINISHED = ['done', 'error', 'cancelled'];
+
+// The request the status shows now (0 before any open or fill).
+export async function statusRequest(page) {
+  return Number(await page.getAttribute(STATUS, 'data-request')) || 0;
+}
+
+// Waits until the status shows a request numbered above `after` in one of
+// `states` (and, with `text`, a text matching it: a progress message of a
+// busy fill). -> {request, state, text}
+export async function waitForRequest(page, after, { states = FINISHED, text = null, timeout = 120000 } = {}) {
+  const handle = await page.waitForFunction(
+    ([after, states, source, flags]) => {
+      const el = document.querySelector('[data-testid=status]');
+      if (!el || !(Number(el.dataset.request) > after) || !states.includes(el.dataset.state)) return false;
+      const t = el.textContent.trim();
+      if (source !== null && !new RegExp(source, flags).test(t)) return false;
+      return { request: Number(el.dataset.request), state: el.dataset.state, text: t };
+    },
+    [after, states, text ? text.source : null, text ? text.flags : ''],
+    { timeout },
+  );
+  return handle.jsonValue();
+}
+
+// Runs `action` (which starts one open or fill) and waits for the request it
+// started to finish. -> the status text.
+export async function afterRequest(page, action, options = {}) {
+  const before = await statusRequest(page);
+  await action();
+  return (await waitForRequest(page, before, options)).text;
+}
+
+// The engine has started (request 0 done) and nothing was opened yet.
+export async function waitForReady(page, timeout = 120000) {
+  await page.waitForFunction(
+    () => {
+      const el = document.querySelector('[data-testid=status]');
+      return el && el.dataset.request === '0' && el.dataset.state === 'done' && /^Ready/.test(el.textContent.trim());
+    },
+    null,
+    { timeout },
+  );
+  return statusText(page);
+}
+
+// The batch table's request (0 before any batch), and a wait for a batch
+// after `after` to end. -> the table's data attributes.
+export async function batchRequest(page) {
+  return Number(await page.getAttribute('[data-testid=batch-table]', 'data-request')) || 0;
+}
+
+export async function waitForBatch(page, after, timeout = 170000) {
+  await page.waitForFunction(
+    (after) => {
+      const t = document.querySelector('[data-testid=batch-table]');
+      return Number(t.dataset.request) > after && ['done', 'cancelled', 'failed'].includes(t.dataset.state);
+    },
+    after,
+    { timeout },
+  );
+  return page.$eval('[data-testid=batch-table]', (t) => ({ ...t.dataset }));
+}
+
+// Text only: for a page just loaded (nothing before it to be confused with).
+// Anything after an action waits with waitForRequest / afterRequest.
 export async function waitForStatus(page, regex, timeout = 120000) {
   await page.waitForFunction(
     ([source, flags]) =>

@@ -5,6 +5,27 @@ import { writeFileSync } from 'node:fs';
 import { crc32, deflateSync } from 'node:zlib';
 import { zipSync } from 'fflate';
 
+// 5 frames, 2 markers, marker A missing in frame 3.
+export const TINY_TRC =
+  'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
+  '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
+  [0, 1, 2, 3, 4]
+    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
+    .join('\n') +
+  '\n';
+
+// Drops text files ([[name, text], ...]) on the page's stage, as a user's
+// drag and drop does; resolves once the drop event has been dispatched.
+export function dropFiles(page, files) {
+  return page.evaluate((list) => {
+    const dt = new DataTransfer();
+    for (const [name, text] of list) dt.items.add(new File([text], name, { type: 'text/plain' }));
+    const target = document.querySelector('.stage');
+    for (const type of ['dragenter', 'dragover', 'drop'])
+      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, files);
+}
+
 // A tab TRC of `markers` x `frames` at 100 Hz, mm. Markers move together
 // (a few shared sinusoids), so PCA has structure to use; every even marker
 // has 40-frame gaps every 1500 frames. Written to `path`; returns its size.

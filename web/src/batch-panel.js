@@ -10,14 +10,19 @@ export class BatchPanel {
   // el: {panel, table, status, download, cancel, close}. createClient(lane)
   // -> a GaplessClient; workers: pool size; getOptions() -> fill options
   // (read when a batch starts); checkFile(name, size) -> null or why the
-  // file is refused before it is read; onOpen(entry) when a row is clicked.
-  constructor(el, { createClient, workers, getOptions, checkFile = () => null, onOpen = () => {} }) {
+  // file is refused before it is read; onOpen(entry) when a row is clicked;
+  // nextRequest() -> the page's next request number, which the table carries
+  // as data-request while its data-state goes reading, running, then done,
+  // cancelled or failed.
+  constructor(el, { createClient, workers, getOptions, checkFile = () => null, onOpen = () => {}, nextRequest }) {
     this.el = el;
     this.createClient = createClient;
     this.workers = workers;
     this.getOptions = getOptions;
     this.checkFile = checkFile;
     this.onOpen = onOpen;
+    let requests = 0;
+    this.nextRequest = nextRequest || (() => ++requests);
     this.entries = [];
     this.rows = [];
     this.options = null;
@@ -53,6 +58,7 @@ export class BatchPanel {
     }
     this.running = true;
     const { table, download, cancel } = this.el;
+    table.dataset.request = String(this.nextRequest());
     table.dataset.state = 'reading';
     for (const key of ['totalMs', 'fillSumMs', 'wallSumMs', 'workers', 'done', 'failed']) delete table.dataset[key];
     download.disabled = true;

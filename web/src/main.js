@@ -70,7 +70,8 @@ const client = new GaplessClient(createWorker, {
   onStopped: (error) => {
     state.workerHasFile = false;
     showError(engineStoppedMessage(error, { fileOpen: !!state.trial }));
-    if (!state.busy) setStatus(state.trial ? 'The fill engine was restarted.' : 'Ready.');
+    // A fill or an open under way says how it ended itself.
+    if (!state.busy && !state.opening) noteStatus(state.trial ? 'The fill engine was restarted.' : 'Ready.');
   },
 });
 let viewer = null;
@@ -86,8 +87,42 @@ const errorPlot = new ErrorPlot($('error-plot'));
 
 // ---------- status / errors
 
-function setStatus(text, fillMs) {
+// Every open, fill and batch is a request with its own number (one counter
+// for the page). The status element says which request its text belongs to
+// (data-request; 0 is the engine starting) and how far that request got
+// (data-state: busy, done, error, cancelled), so whoever waits for "the
+// request after the one I saw, finished" is never answered by the text of
+// the one before. A request that a later one has replaced can no longer
+// write the status.
+let lastRequest = 0;
+let statusRequest = 0; // the request the status shows
+const nextRequest = () => ++lastRequest;
+
+// Starts a request that owns the status, busy with `text`. -> its number.
+function beginStatus(text) {
+  statusRequest = nextRequest();
+  writeStatus(text, 'busy');
+  return statusRequest;
+}
+
+const isCurrent = (request) => request === statusRequest;
+
+// The status of `request`, if it still owns the status.
+function setStatus(request, text, stateName = 'busy', fillMs) {
+  if (!isCurrent(request)) return;
+  writeStatus(text, stateName, fillMs);
+}
+
+// New text for the request shown, which keeps its number and state (the
+// engine restarted while nothing ran).
+function noteStatus(text) {
+  writeStatus(text, ui.status.dataset.state || 'done');
+}
+
+function writeStatus(text, stateName, fillMs) {
   ui.status.textContent = text;
+  ui.status.dataset.request = String(statusRequest);
+  ui.status.dataset.state = stateName;
   if (fillMs === undefined) ui.status.removeAttribute('data-fill-ms');
   else ui.status.dataset.fillMs = String(Math.round(fillMs * 10) / 10);
 }
@@ -173,68 +208,90 @@ async function readFile(file) {
   return readFileBytes(file);
 }
 
+let openingRequest = 0; // the request whose file the worker is reading
+
+const couldNotOpen = (name) =>
+  state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`;
+
 // Refused before reading (the size) or before the worker sees it (a format
 // that is never marker data): shows why and keeps the open trial.
-function refuseFile(name, message) {
+function refuseFile(request, name, message) {
+  if (!isCurrent(request)) return;
   showError(message);
-  setStatus(state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`);
+  setStatus(request, couldNotOpen(name), 'error');
 }
 
 // A File from the picker or a drop: its size is checked before its bytes
-// are read into memory.
+// are read into memory. The request starts at once, before the read.
 async function openPicked(file) {
+  const request = beginStatus(`Reading ${file.name}…`);
+  clearError();
   const tooLarge = fileTooLargeMessage(file.name, file.size);
-  if (tooLarge) return refuseFile(file.name, tooLarge);
+  if (tooLarge) return refuseFile(request, file.name, tooLarge);
   let bytes;
   try {
     bytes = await readFile(file);
   } catch (e) {
     const why = String((e && e.message) || e).replace(/[.\s]+$/, '');
-    return refuseFile(file.name, `Cannot read "${file.name}": the browser could not read it (${why}).`);
+    return refuseFile(request, file.name, `Cannot read "${file.name}": the browser could not read it (${why}).`);
   }
-  return openFile(file.name, bytes);
+  // Another file was picked while this one was read: that one counts.
+  if (!isCurrent(request)) return;
+  return openFile(file.name, bytes, request);
 }
 
-async function openFile(name, bytes) {
+async function openFile(name, bytes, request = beginStatus(`Reading ${name}…`)) {
+  if (!isCurrent(request)) return;
   clearError();
   stop();
   const tooLarge = fileTooLargeMessage(name, bytes.length);
-  if (tooLarge) return refuseFile(name, tooLarge);
+  if (tooLarge) return refuseFile(request, name, tooLarge);
   const type = detectFileType(bytes, name);
   const unsupported = unsupportedFormatMessage(name, type);
-  if (unsupported) return refuseFile(name, unsupported);
+  if (unsupported) return refuseFile(request, name, unsupported);
   // A fill still running belongs to the old file: stop it first.
   const abandoned = state.busy ? state.file.name : null;
   if (abandoned) {
     state.abandoned = true;
     client.cancel();
   }
-  setStatus(`Reading ${name}…`);
+  setStatus(request, `Reading ${name}…`);
   state.opening = true;
+  openingRequest = request;
   ui.fill.disabled = true;
   try {
     const reply = await client.open(name, bytes);
+    // A later request (another file) replaced this one: the worker's file
+    // is not the page's any more, and nothing of this one is shown.
+    if (!isCurrent(request)) {
+      state.workerHasFile = false;
+      return;
+    }
     state.file = { name, bytes, type };
     state.workerHasFile = true;
-    showTrial(reply);
+    const opened = showTrial(reply);
     const notes = [abandoned && abandonedFillMessage(abandoned, name), readerNotesMessage(name, reply.trial.warnings)];
     if (notes.some(Boolean)) showError(notes.filter(Boolean).join(' '), { notice: true });
+    setStatus(request, opened, 'done');
   } catch (e) {
     if (e instanceof CancelledError) return;
     state.workerHasFile = false;
+    if (!isCurrent(request)) return;
     const message =
       e instanceof EngineStoppedError
         ? engineStoppedMessage(e, { fileOpen: !!state.trial })
         : describeReadError(name, type, e.message);
     const first = abandoned ? `${abandonedFillMessage(abandoned, name)} ` : '';
     showError(first + message);
-    setStatus(state.trial ? `Could not open ${name}; still showing ${state.file.name}.` : `Could not open ${name}.`);
+    setStatus(request, couldNotOpen(name), 'error');
     ui.fill.disabled = !state.trial;
   } finally {
-    state.opening = false;
+    // (a later file being opened keeps the fill button off)
+    if (openingRequest === request) state.opening = false;
   }
 }
 
+// Shows an opened trial. -> the status text that says so.
 function showTrial(reply) {
   const trial = reply.trial;
   state.trial = trial;
@@ -276,12 +333,10 @@ function showTrial(reply) {
   setFrame(0);
   const gapCount = trial.gaps.length;
   const gapped = missing.size;
-  setStatus(
-    gapCount
-      ? `Opened ${state.file.name}: ${gapCount} gap${gapCount === 1 ? '' : 's'} in ${gapped} marker${gapped === 1 ? '' : 's'}. Choose a method and fill.`
-      : `Opened ${state.file.name}: no gaps.`,
-  );
   if (trial.warnings.length) console.info('reader notes:', trial.warnings);
+  return gapCount
+    ? `Opened ${state.file.name}: ${gapCount} gap${gapCount === 1 ? '' : 's'} in ${gapped} marker${gapped === 1 ? '' : 's'}. Choose a method and fill.`
+    : `Opened ${state.file.name}: no gaps.`;
 }
 
 function renderSummary() {
@@ -440,7 +495,14 @@ async function fill() {
   ui.cancel.disabled = false;
   ui.progress.value = 0;
   ui.progress.removeAttribute('value'); // indeterminate until the first marker
-  setStatus('Filling…');
+  let request = beginStatus('Filling…');
+  // A file refused while this fill runs takes the status for its error; the
+  // fill's next message takes it back, as a new request (a file being read,
+  // which may replace the trial, keeps it).
+  const say = (text, stateName = 'busy', fillMs) => {
+    if (!isCurrent(request) && !state.abandoned && ui.status.dataset.state !== 'busy') request = beginStatus(text);
+    setStatus(request, text, stateName, fillMs);
+  };
   const options = currentOptions();
   try {
     if (!state.workerHasFile) {
@@ -450,23 +512,23 @@ async function fill() {
     const reply = await client.fill(options, ({ done, total, marker }) => {
       ui.progress.max = Math.max(1, total);
       ui.progress.value = done;
-      setStatus(`Filling… ${done}/${total} markers (${marker})`);
+      say(`Filling… ${done}/${total} markers (${marker})`);
     });
-    showFilled(reply, options);
+    say(showFilled(reply, options), 'done', reply.fillMs);
   } catch (e) {
     if (e instanceof CancelledError) {
       state.workerHasFile = false; // a fresh worker: it will be sent the file again
       ui.progress.value = 0;
       // Stopped for another file: openFile says so once that file is open.
-      if (!state.abandoned) setStatus('Fill cancelled.');
+      if (!state.abandoned) say('Fill cancelled.', 'cancelled');
     } else if (e instanceof EngineStoppedError) {
       ui.progress.value = 0;
       showError(engineStoppedMessage(e, { fileOpen: !!state.trial }));
-      setStatus(e.outOfMemory ? 'Fill failed: out of memory.' : 'Fill failed: the fill engine stopped.');
+      say(e.outOfMemory ? 'Fill failed: out of memory.' : 'Fill failed: the fill engine stopped.', 'error');
     } else {
       ui.progress.value = 0;
       showError(`Fill failed: ${e.message}`);
-      setStatus('Fill failed.');
+      say('Fill failed.', 'error');
     }
   } finally {
     state.busy = false;
@@ -476,6 +538,7 @@ async function fill() {
   }
 }
 
+// Shows a fill's result. -> the status text that says so.
 function showFilled(reply, options) {
   const t = state.trial;
   state.filled = { ...reply, options };
@@ -490,13 +553,11 @@ function showFilled(reply, options) {
   const { filledCount, unfilledCount } = reply.report;
   const total = filledCount + unfilledCount;
   const took = `Fill took ${Math.round(reply.fillMs)} ms: `;
-  const text =
-    total === 0
-      ? 'No gaps: nothing filled'
-      : unfilledCount
-        ? `${took}${unfilledCount} of ${total} gaps not filled, ${filledCount} filled`
-        : `${took}${filledCount} of ${total} gaps filled`;
-  setStatus(text, reply.fillMs);
+  return total === 0
+    ? 'No gaps: nothing filled'
+    : unfilledCount
+      ? `${took}${unfilledCount} of ${total} gaps not filled, ${filledCount} filled`
+      : `${took}${filledCount} of ${total} gaps filled`;
 }
 
 // Gap colours by expected error, their legend, and the expected error
@@ -601,6 +662,7 @@ const batch = new BatchPanel(
     getOptions: currentOptions,
     checkFile: fileTooLargeMessage,
     onOpen: (entry) => openFile(entry.name, entry.bytes),
+    nextRequest,
   },
 );
 
@@ -624,16 +686,20 @@ if (EXAMPLES.length) {
   ui.example.hidden = false;
   ui.example.title = example.description;
   ui.example.addEventListener('click', async () => {
+    const request = beginStatus(`Loading the example (${example.name})…`);
     clearError();
-    setStatus(`Loading the example (${example.name})…`);
+    let bytes;
     try {
       const res = await fetch(example.url);
       if (!res.ok) throw new Error(`HTTP ${res.status}`);
-      await openFile(example.name, new Uint8Array(await res.arrayBuffer()));
+      bytes = new Uint8Array(await res.arrayBuffer());
     } catch (e) {
+      if (!isCurrent(request)) return;
       showError(`Could not load the example: ${e.message}`);
-      setStatus('Example unavailable.');
+      setStatus(request, 'Example unavailable.', 'error');
+      return;
     }
+    await openFile(example.name, bytes, request);
   });
 }
 
@@ -644,11 +710,12 @@ window.addEventListener('resize', () => {
 
 client.ready.then(
   () => {
-    if (!state.trial) setStatus('Ready. Open a trial (TRC, C3D, CSV or TSV) to begin.');
+    setStatus(0, 'Ready. Open a trial (TRC, C3D, CSV or TSV) to begin.', 'done');
   },
   (e) => {
     if (e instanceof CancelledError) return;
     showError(`The fill engine could not start: ${e.message}`);
+    setStatus(0, 'The fill engine could not start.', 'error');
   },
 );
 
