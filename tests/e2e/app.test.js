@@ -21,7 +21,16 @@ import {
   repoRoot,
   numericRows,
 } from '../../scripts/web/data.mjs';
-import { canvasCoverage, chromiumAvailable, foreignRequests, launch, statusText, waitForStatus } from './browser.js';
+import {
+  afterRequest,
+  chromiumAvailable,
+  foreignRequests,
+  launch,
+  statusText,
+  waitForCoverage,
+  waitForReady,
+} from './browser.js';
+import { TINY_TRC, dropFiles } from './synthetic.js';
 
 const dist = join(repoRoot, 'dist');
 const single = join(repoRoot, 'dist-single', 'gapless.html');
@@ -52,15 +61,6 @@ afterAll(async () => {
   }
 });
 
-// 5 frames, 2 markers, marker A missing in frame 3.
-const TINY_TRC =
-  'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
-  '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
-  [0, 1, 2, 3, 4]
-    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
-    .join('\n') +
-  '\n';
-
 // Records CSP violations on the page.
 const cspWatch = () => {
   window.__csp = [];
@@ -82,14 +82,21 @@ function cliFill(inputPath, extraArgs = []) {
   return { text: readFileSync(out, 'utf8'), ms };
 }
 
+// Every wait after an action is for the request that action started (the
+// status element's data-request / data-state, see browser.js): the text the
+// step before left can never answer it.
 async function openFile(page, path, name) {
-  await page.setInputFiles('[data-testid=file-input]', {
-    name: name || path.split('/').pop(),
-    mimeType: 'text/plain',
-    buffer: readFileSync(path),
-  });
-  return waitForStatus(page, /^(Opened|Could not open)/);
+  return afterRequest(page, () =>
+    page.setInputFiles('[data-testid=file-input]', {
+      name: name || path.split('/').pop(),
+      mimeType: 'text/plain',
+      buffer: readFileSync(path),
+    }),
+  );
 }
+
+// Clicks Fill and waits for that fill to end. -> the status text.
+const fill = (page) => afterRequest(page, () => page.click('[data-testid=fill-button]'));
 
 describe('dist/ served from a sub-path', () => {
   it('cold load: what is transferred (no service worker), and no request leaves the origin', async () => {
@@ -97,8 +104,15 @@ describe('dist/ served from a sub-path', () => {
     try {
       const before = server.log.length;
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
-      await b.page.waitForTimeout(300);
+      await waitForReady(b.page);
+      // until every request so far has been answered and none came for 300 ms
+      let seen = -1;
+      for (let quiet = 0, end = Date.now() + 15000; quiet < 3 && Date.now() < end;) {
+        await b.page.waitForTimeout(100);
+        const now = server.log.slice(before);
+        quiet = now.length === seen && now.every((e) => e.status !== 0) ? quiet + 1 : 0;
+        seen = now.length;
+      }
       const entries = server.log.slice(before);
       const bytes = entries.reduce((s, e) => s + e.bytes, 0);
       const wasm = entries.find((e) => e.path.endsWith('.wasm'));
@@ -118,35 +132,36 @@ describe('dist/ served from a sub-path', () => {
     const b = await launch();
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
-      await b.page.setInputFiles('[data-testid=file-input]', {
-        name: 'broken.trc',
-        mimeType: 'text/plain',
-        buffer: Buffer.from('PathFileType\t4\t(X/Y/Z)\tbroken.trc\nDataRate\n'),
-      });
-      await b.page.waitForSelector('[data-testid=error]:not([hidden])');
+      await waitForReady(b.page);
+      const broken = await afterRequest(b.page, () =>
+        b.page.setInputFiles('[data-testid=file-input]', {
+          name: 'broken.trc',
+          mimeType: 'text/plain',
+          buffer: Buffer.from('PathFileType\t4\t(X/Y/Z)\tbroken.trc\nDataRate\n'),
+        }),
+      );
+      expect(broken).toBe('Could not open broken.trc.');
       const message = await b.page.textContent('[data-testid=error]');
       expect(message).toMatch(/^Cannot read "broken\.trc": .+/);
       expect(await b.page.isVisible('[data-testid=error]')).toBe(true);
-      await b.page.setInputFiles('[data-testid=file-input]', {
-        name: 'photo.trc',
-        mimeType: 'image/png',
-        buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 13, 10, 26, 10, 0, 0]),
-      });
-      await b.page.waitForFunction(() => /photo\.trc/.test(document.querySelector('[data-testid=error]').textContent));
+      const photo = await afterRequest(b.page, () =>
+        b.page.setInputFiles('[data-testid=file-input]', {
+          name: 'photo.trc',
+          mimeType: 'image/png',
+          buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 13, 10, 26, 10, 0, 0]),
+        }),
+      );
+      expect(photo).toBe('Could not open photo.trc.');
+      expect(await b.page.textContent('[data-testid=error]')).toMatch(/^Cannot read "photo\.trc"/);
       expect(await b.page.textContent('[data-testid=error]')).toMatch(/It looks like a PNG image\./);
       expect(await b.page.isDisabled('[data-testid=fill-button]')).toBe(true);
 
       // drag-and-drop anywhere on the page opens a file and clears the error
-      await b.page.evaluate((text) => {
-        const dt = new DataTransfer();
-        dt.items.add(new File([text], 'dropped.trc', { type: 'text/plain' }));
-        const target = document.querySelector('.stage');
-        for (const type of ['dragenter', 'dragover', 'drop']) {
-          target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-        }
-      }, TINY_TRC);
-      expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(/^Opened dropped\.trc: 1 gap in 1 marker/);
+      // (this wait, on text alone, once took the step before's "Could not
+      // open photo.trc." for its answer: issue 11 item 13)
+      expect(await afterRequest(b.page, () => dropFiles(b.page, [['dropped.trc', TINY_TRC]]))).toMatch(
+        /^Opened dropped\.trc: 1 gap in 1 marker/,
+      );
       expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
       expect(await b.page.isEnabled('[data-testid=fill-button]')).toBe(true);
     } finally {
@@ -161,7 +176,7 @@ describe('dist/ served from a sub-path', () => {
       try {
         const origin = new URL(server.url).origin;
         await b.page.goto(server.url);
-        await waitForStatus(b.page, /^Ready/);
+        await waitForReady(b.page);
         const input = join(data, CSV_TRIAL);
         expect(await openFile(b.page, input)).toMatch(/^Opened markers\.csv: 34 gaps/);
         const summary = await b.page.textContent('#summary');
@@ -176,8 +191,8 @@ describe('dist/ served from a sub-path', () => {
 
         expect(await b.page.inputValue('[data-testid=method-select]')).toBe('auto'); // the default
         await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
-        await b.page.click('[data-testid=fill-button]');
-        const status = await waitForStatus(b.page, /filled$/);
+        const status = await fill(b.page);
+        expect(status).toMatch(/filled$/);
         const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
         expect(fillMs).toBeGreaterThan(0);
         results.csvTrialFillMsBrowser = fillMs;
@@ -198,8 +213,7 @@ describe('dist/ served from a sub-path', () => {
           );
 
         // viewer: something drawn on the WebGL canvas
-        await b.page.waitForTimeout(200);
-        const cov = await canvasCoverage(b.page);
+        const cov = await waitForCoverage(b.page, 200);
         expect(cov.width).toBeGreaterThan(300);
         expect(cov.differ).toBeGreaterThan(200);
         // charts: three uPlot canvases
@@ -213,7 +227,8 @@ describe('dist/ served from a sub-path', () => {
         expect(await b.page.evaluate(() => window.gapless.state.frame)).toBe(2);
         expect(await b.page.textContent('#frame-label')).not.toBe(label0);
         await b.page.keyboard.press(' ');
-        await b.page.waitForTimeout(300);
+        // playing: the frame moves on (on a busy machine, after a while)
+        await b.page.waitForFunction(() => window.gapless.state.frame > 2, null, { timeout: 15000 });
         await b.page.keyboard.press(' ');
         const frameAfterPlay = await b.page.evaluate(() => window.gapless.state.frame);
         expect(frameAfterPlay).toBeGreaterThan(2);
@@ -227,8 +242,7 @@ describe('dist/ served from a sub-path', () => {
         // the up axis was chosen from the data (this Vicon export is Z-up), and can be switched
         expect(await b.page.inputValue('#up-axis')).toBe('z');
         await b.page.selectOption('#up-axis', 'y');
-        await b.page.waitForTimeout(200);
-        expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
+        expect((await waitForCoverage(b.page, 200)).differ).toBeGreaterThan(200);
         await b.page.selectOption('#up-axis', 'z');
 
         // downloads through Blob URLs, revoked afterwards
@@ -253,7 +267,8 @@ describe('dist/ served from a sub-path', () => {
         const report = JSON.parse(readFileSync(await reportDl.path(), 'utf8'));
         expect(report.gaps.length).toBe(34);
         expect(report.gaps[0]).toHaveProperty('status');
-        await b.page.waitForTimeout(1300);
+        // revoked a second after each click (later on a busy machine)
+        await b.page.waitForFunction(() => window.__blobs.revoked >= 2, null, { timeout: 15000 });
         expect(await b.page.evaluate(() => window.__blobs)).toEqual({ created: 2, revoked: 2 });
 
         if (cli) {
@@ -293,10 +308,9 @@ describe('dist/ served from a sub-path', () => {
       });
       try {
         await b.page.goto(server.url);
-        await waitForStatus(b.page, /^Ready/);
+        await waitForReady(b.page);
         expect(await b.page.isVisible('[data-testid=example-button]')).toBe(true);
-        await b.page.click('[data-testid=example-button]');
-        expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(
+        expect(await afterRequest(b.page, () => b.page.click('[data-testid=example-button]'))).toMatch(
           /^Opened OneLegBalancing_RKNE_deleted_last_50pct\.trc: 1 gap in 1 marker/,
         );
         await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
@@ -304,15 +318,12 @@ describe('dist/ served from a sub-path', () => {
         const runs = [];
         for (let run = 0; run < 3; run++) {
           const t0 = await b.page.evaluate(() => performance.now());
-          await b.page.click('[data-testid=fill-button]');
-          await waitForStatus(b.page, /filled$/);
+          expect(await fill(b.page)).toMatch(/filled$/);
           const t1 = await b.page.evaluate(() => performance.now());
           const fillMs = Number(await b.page.getAttribute('[data-testid=status]', 'data-fill-ms'));
           const long = (await b.page.evaluate(() => window.__longTasks)) ?? [];
           const during = long.filter((t) => t.start + t.duration >= t0 && t.start <= t1);
           runs.push({ fillMs, pageMs: t1 - t0, longTasksDuringFill: during });
-          // reset the status so the next wait sees a new fill
-          await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
         }
         const longTaskSupported = (await b.page.evaluate(() => window.__longTasks)) !== null;
         expect(longTaskSupported).toBe(true);
@@ -361,17 +372,21 @@ describe('dist/ served from a sub-path', () => {
     const b = await launch();
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
-      await openFile(b.page, join(data, GAPPY_TRIAL));
+      await waitForReady(b.page);
+      expect(await openFile(b.page, join(data, GAPPY_TRIAL))).toMatch(/^Opened /);
       // Fill and Cancel in one task, so the cancel surely lands mid-fill.
-      await b.page.evaluate(() => {
-        document.querySelector('[data-testid=fill-button]').click();
-        document.querySelector('[data-testid=cancel-button]').click();
-      });
-      expect(await waitForStatus(b.page, /^Fill cancelled\.$/)).toBe('Fill cancelled.');
+      const cancelled = await afterRequest(
+        b.page,
+        () =>
+          b.page.evaluate(() => {
+            document.querySelector('[data-testid=fill-button]').click();
+            document.querySelector('[data-testid=cancel-button]').click();
+          }),
+        { states: ['cancelled'] },
+      );
+      expect(cancelled).toBe('Fill cancelled.');
       expect(await b.page.isDisabled('[data-testid=cancel-button]')).toBe(true);
-      await b.page.click('[data-testid=fill-button]');
-      expect(await waitForStatus(b.page, /filled$/)).toMatch(/filled$/);
+      expect(await fill(b.page)).toMatch(/filled$/);
       expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);
     } finally {
       await b.close();
@@ -382,12 +397,11 @@ describe('dist/ served from a sub-path', () => {
     const b = await launch();
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
+      await waitForReady(b.page);
       const input = join(data, GAPPY_TRIAL);
-      await openFile(b.page, input);
+      expect(await openFile(b.page, input)).toMatch(/^Opened /);
       await b.page.selectOption('[data-testid=method-select]', 'linear');
-      await b.page.click('[data-testid=fill-button]');
-      await waitForStatus(b.page, /filled$/);
+      expect(await fill(b.page)).toMatch(/filled$/);
       const methods = await b.page.$$eval('[data-testid=gap-table] tbody tr td:nth-child(6)', (tds) => [
         ...new Set(tds.map((td) => td.textContent)),
       ]);
@@ -408,9 +422,7 @@ describe('dist/ served from a sub-path', () => {
       expect(await b.page.isVisible('#p-near')).toBe(true);
       await b.page.selectOption('#p-near', ['RASI', 'LASI']);
       await b.page.selectOption('#p-second', ['RPSI']);
-      await b.page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = 'again'));
-      await b.page.click('[data-testid=fill-button]');
-      await waitForStatus(b.page, /(filled|failed\.)$/);
+      expect(await fill(b.page)).toMatch(/(filled|failed\.)$/);
       expect(await b.page.isVisible('[data-testid=error]')).toBe(false);
     } finally {
       await b.close();
@@ -425,12 +437,11 @@ describe('dist/ served from a sub-path', () => {
       const b = await launch();
       try {
         await b.page.goto(server.url);
-        await waitForStatus(b.page, /^Ready/);
+        await waitForReady(b.page);
         const csv = join(data, CSV_TRIAL);
-        await openFile(b.page, csv);
+        expect(await openFile(b.page, csv)).toMatch(/^Opened markers\.csv/);
         await b.page.selectOption('[data-testid=method-select]', 'auto');
-        await b.page.click('[data-testid=fill-button]');
-        await waitForStatus(b.page, /filled$/);
+        expect(await fill(b.page)).toMatch(/filled$/);
         const autoRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) =>
           trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
         );
@@ -460,13 +471,12 @@ describe('dist/ served from a sub-path', () => {
     const b = await launch();
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
+      await waitForReady(b.page);
       const input = join(data, 'btk/Eb015pr.c3d');
       expect(await openFile(b.page, input)).toMatch(/^Opened Eb015pr\.c3d: 12 gaps/);
       expect(await b.page.textContent('#summary')).toMatch(/FormatC3D/);
       await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
-      await b.page.click('[data-testid=fill-button]');
-      await waitForStatus(b.page, /filled$/);
+      expect(await fill(b.page)).toMatch(/filled$/);
       const [download] = await Promise.all([
         b.page.waitForEvent('download'),
         b.page.click('[data-testid=download-button]'),
@@ -494,7 +504,7 @@ describe('dist/ served from a sub-path', () => {
     const b = await launch();
     try {
       await b.page.goto(own.url);
-      await waitForStatus(b.page, /^Ready/);
+      await waitForReady(b.page);
       await b.page.evaluate(async () => {
         await navigator.serviceWorker.ready;
         if (!navigator.serviceWorker.controller) {
@@ -503,16 +513,17 @@ describe('dist/ served from a sub-path', () => {
       });
       await own.close();
       await b.page.reload();
-      await waitForStatus(b.page, /^Ready/);
-      await b.page.setInputFiles('[data-testid=file-input]', {
-        name: 'offline.trc',
-        mimeType: 'text/plain',
-        buffer: Buffer.from(TINY_TRC),
-      });
-      await waitForStatus(b.page, /^Opened/);
+      await waitForReady(b.page);
+      const opened = await afterRequest(b.page, () =>
+        b.page.setInputFiles('[data-testid=file-input]', {
+          name: 'offline.trc',
+          mimeType: 'text/plain',
+          buffer: Buffer.from(TINY_TRC),
+        }),
+      );
+      expect(opened).toMatch(/^Opened offline\.trc/);
       await b.page.selectOption('[data-testid=method-select]', 'linear');
-      await b.page.click('[data-testid=fill-button]');
-      expect(await waitForStatus(b.page, /filled$/)).toMatch(/1 of 1 gaps filled$/);
+      expect(await fill(b.page)).toMatch(/1 of 1 gaps filled$/);
     } finally {
       await b.close();
       await own.close().catch(() => {});
@@ -526,16 +537,14 @@ describe('dist-single/gapless.html from file://', () => {
     const b = await launch({ initScript: cspWatch });
     try {
       await b.page.goto(pathToFileURL(single).href);
-      await waitForStatus(b.page, /^Ready/, 60000);
+      await waitForReady(b.page, 60000);
       expect(await b.page.isHidden('[data-testid=example-button]')).toBe(true);
       if (data) {
-        await openFile(b.page, join(data, GAPPY_TRIAL));
+        expect(await openFile(b.page, join(data, GAPPY_TRIAL))).toMatch(/^Opened /);
         await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
-        await b.page.click('[data-testid=fill-button]');
-        await waitForStatus(b.page, /filled$/);
+        expect(await fill(b.page)).toMatch(/filled$/);
         expect(await b.page.locator('[data-testid=gap-table] tbody tr').count()).toBe(40);
-        await b.page.waitForTimeout(200);
-        expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
+        expect((await waitForCoverage(b.page, 200)).differ).toBeGreaterThan(200);
         const [download] = await Promise.all([
           b.page.waitForEvent('download'),
           b.page.click('[data-testid=download-button]'),

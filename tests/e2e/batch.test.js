@@ -20,7 +20,17 @@ import { strFromU8, unzipSync } from 'fflate';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
 import { cliPath, compareTables, dataDir, numericRows, repoRoot } from '../../scripts/web/data.mjs';
-import { canvasCoverage, chromiumAvailable, foreignRequests, launch, waitForStatus } from './browser.js';
+import {
+  afterRequest,
+  batchRequest,
+  chromiumAvailable,
+  foreignRequests,
+  launch,
+  waitForBatch,
+  waitForCoverage,
+  waitForReady,
+} from './browser.js';
+import { dropFiles } from './synthetic.js';
 
 const dist = join(repoRoot, 'dist');
 const data = dataDir();
@@ -122,13 +132,13 @@ async function tableRows(page) {
   );
 }
 
-async function waitForBatch(page, timeout = 170000) {
-  await page.waitForFunction(
-    () => ['done', 'cancelled', 'failed'].includes(document.querySelector('[data-testid=batch-table]').dataset.state),
-    null,
-    { timeout },
-  );
-  return page.$eval('[data-testid=batch-table]', (t) => ({ ...t.dataset }));
+// Runs `action` (which starts a batch) and waits for that batch to end: the
+// batch table's data-request is the page's request number of its batch.
+// -> the table's data attributes.
+async function afterBatch(page, action) {
+  const before = await batchRequest(page);
+  await action();
+  return waitForBatch(page, before);
 }
 
 describe('batch', () => {
@@ -140,27 +150,19 @@ describe('batch', () => {
         .map((f) => `${f + 1}\t${f / 100}\t${f === missing ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
         .join('\n') +
       '\n';
-    const drop = (page, files) =>
-      page.evaluate((list) => {
-        const dt = new DataTransfer();
-        for (const [name, text] of list) dt.items.add(new File([text], name, { type: 'text/plain' }));
-        for (const type of ['dragenter', 'dragover', 'drop'])
-          document
-            .querySelector('.stage')
-            .dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-      }, files);
     const b = await launch({ initScript: watch });
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
+      await waitForReady(b.page);
       expect(await b.page.isHidden('#batch-panel')).toBe(true);
       await b.page.selectOption('[data-testid=method-select]', 'linear');
-      await drop(b.page, [
-        ['one.trc', tiny('one', 2)],
-        ['two.trc', tiny('two', 3)],
-        ['junk.trc', 'not a marker file'],
-      ]);
-      const state = await waitForBatch(b.page);
+      const state = await afterBatch(b.page, () =>
+        dropFiles(b.page, [
+          ['one.trc', tiny('one', 2)],
+          ['two.trc', tiny('two', 3)],
+          ['junk.trc', 'not a marker file'],
+        ]),
+      );
       expect(await b.page.isVisible('#batch-panel')).toBe(true);
       expect(state).toMatchObject({ state: 'done', files: '3', done: '2', failed: '1' });
       const rows = await tableRows(b.page);
@@ -188,13 +190,17 @@ describe('batch', () => {
       expect(filledRow.slice(2, 5)).toEqual([2, 4, 6]);
 
       // a row opens its file in the viewer
-      await b.page.click('[data-testid=batch-table] tbody tr[data-index="1"]');
-      expect(await waitForStatus(b.page, /^(Opened|Could not)/)).toMatch(/^Opened two\.trc: 1 gap in 1 marker/);
+      expect(
+        await afterRequest(b.page, () => b.page.click('[data-testid=batch-table] tbody tr[data-index="1"]')),
+      ).toMatch(/^Opened two\.trc: 1 gap in 1 marker/);
 
       // one dropped file: the single-file path, no new batch
-      await drop(b.page, [['three.trc', tiny('three', 1)]]);
-      expect(await waitForStatus(b.page, /^Opened three/)).toMatch(/^Opened three\.trc: 1 gap in 1 marker/);
+      const batches = await batchRequest(b.page);
+      expect(await afterRequest(b.page, () => dropFiles(b.page, [['three.trc', tiny('three', 1)]]))).toMatch(
+        /^Opened three\.trc: 1 gap in 1 marker/,
+      );
       expect((await tableRows(b.page)).length).toBe(3);
+      expect(await batchRequest(b.page)).toBe(batches);
       expect(await b.page.evaluate(() => window.__csp)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
@@ -215,12 +221,11 @@ describe('batch', () => {
       try {
         const origin = new URL(server.url).origin;
         await b.page.goto(server.url);
-        await waitForStatus(b.page, /^Ready/);
+        await waitForReady(b.page);
         const cores = await b.page.evaluate(() => navigator.hardwareConcurrency);
         // the batch takes the page's method: PCA R2, as the CLI is told below
         await b.page.selectOption('[data-testid=method-select]', 'pca-r2');
-        await b.page.setInputFiles('[data-testid=file-input]', paths);
-        const state = await waitForBatch(b.page);
+        const state = await afterBatch(b.page, () => b.page.setInputFiles('[data-testid=file-input]', paths));
         const rows = await tableRows(b.page);
         expect(rows.map((r) => r[0])).toEqual(paths.map((p) => p.split('/').pop()));
         const failed = rows.filter((r) => r[1].startsWith('failed: '));
@@ -433,7 +438,7 @@ describe('a long trial', () => {
     const b = await launch({ initScript: watch });
     try {
       await b.page.goto(server.url);
-      await waitForStatus(b.page, /^Ready/);
+      await waitForReady(b.page);
       const longTasksIn = async (t0, t1) =>
         ((await b.page.evaluate(() => window.__longTasks)) ?? []).filter(
           (t) => t.start + t.duration >= t0 && t.start <= t1,
@@ -441,10 +446,9 @@ describe('a long trial', () => {
       const now = () => b.page.evaluate(() => performance.now());
 
       const open0 = await now();
-      await b.page.setInputFiles('[data-testid=file-input]', path);
-      expect(await waitForStatus(b.page, /^(Opened|Could not)/, 170000)).toMatch(
-        /^Opened long-120k-x60\.csv: \d+ gaps/,
-      );
+      expect(
+        await afterRequest(b.page, () => b.page.setInputFiles('[data-testid=file-input]', path), { timeout: 170000 }),
+      ).toMatch(/^Opened long-120k-x60\.csv: \d+ gaps/);
       // the work after the reply (charts, first paint, freeing the read
       // buffers): wait until the page has been quiet for 1.5 s (at most 30 s)
       await b.page.waitForFunction(
@@ -466,7 +470,7 @@ describe('a long trial', () => {
       const shown = await b.page.evaluate(() => window.gapless.charts.shownPoints);
       expect(shown).toBeGreaterThan(500);
       expect(shown).toBeLessThan(10000);
-      expect((await canvasCoverage(b.page)).differ).toBeGreaterThan(200);
+      expect((await waitForCoverage(b.page, 200)).differ).toBeGreaterThan(200);
 
       // playback, 3 s at 4x
       await b.page.selectOption('#speed', '4');

@@ -7,8 +7,17 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
 import { GAPPY_TRIAL, dataDir, repoRoot } from '../../scripts/web/data.mjs';
-import { chromiumAvailable, foreignRequests, launch, statusText, waitForStatus } from './browser.js';
-import { tinyPng, writeBigTrc, zipOf } from './synthetic.js';
+import {
+  afterRequest,
+  chromiumAvailable,
+  foreignRequests,
+  launch,
+  statusRequest,
+  statusText,
+  waitForReady,
+  waitForRequest,
+} from './browser.js';
+import { TINY_TRC, dropFiles, tinyPng, writeBigTrc, zipOf } from './synthetic.js';
 
 const data = dataDir();
 const withData = data ? it : it.skip;
@@ -34,15 +43,6 @@ afterAll(async () => {
   rmSync(work, { recursive: true, force: true });
 });
 
-// 5 frames, 2 markers, marker A missing in frame 3 (as in app.test.js).
-const TINY_TRC =
-  'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
-  '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
-  [0, 1, 2, 3, 4]
-    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
-    .join('\n') +
-  '\n';
-
 // Linear fills the big trial's interior gaps; 3 touch the first or last frame.
 const BIG_LINEAR = /^Fill took \d+ ms: 3 of 161 gaps not filled, 158 filled$/;
 
@@ -61,7 +61,7 @@ const countReads = () => {
 async function start() {
   const b = await launch({ initScript: countReads });
   await b.page.goto(server.url);
-  await waitForStatus(b.page, /^Ready/);
+  await waitForReady(b.page);
   return b;
 }
 
@@ -76,14 +76,11 @@ async function setFile(page, name, content) {
     });
 }
 
-async function resetStatus(page) {
-  await page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = '…'));
-}
-
+// Every wait after an action is for the request that action started (the
+// status element's data-request / data-state, see browser.js), never for
+// text the step before may have left.
 async function openFile(page, name, content) {
-  await resetStatus(page);
-  await setFile(page, name, content);
-  return waitForStatus(page, /^(Opened|Could not open)/);
+  return afterRequest(page, () => setFile(page, name, content));
 }
 
 // The error element once it shows text matching `pattern`.
@@ -102,9 +99,7 @@ async function errorMatching(page, pattern) {
 
 async function fill(page, method) {
   await page.selectOption('[data-testid=method-select]', method);
-  await resetStatus(page);
-  await page.click('[data-testid=fill-button]');
-  return waitForStatus(page, /(filled|failed[.:].*)$/);
+  return afterRequest(page, () => page.click('[data-testid=fill-button]'));
 }
 
 // Still usable: a small file opens (clearing the error) and fills.
@@ -116,12 +111,18 @@ async function expectUsable(page) {
 }
 
 // Starts an auto fill of the big trial and resolves once progress shows it
-// is under way inside the worker.
+// is under way inside the worker. -> the fill's request number.
 async function startLongFill(page) {
   expect(await openFile(page, 'big.trc', BIG)).toMatch(/^Opened big\.trc: 161 gaps in 60 markers/);
   await page.selectOption('[data-testid=method-select]', 'auto');
+  const before = await statusRequest(page);
   await page.click('[data-testid=fill-button]');
-  await waitForStatus(page, /^Filling… [1-9]\d*\/60 markers/, 60000);
+  const { request } = await waitForRequest(page, before, {
+    states: ['busy'],
+    text: /^Filling… [1-9]\d*\/60 markers/,
+    timeout: 60000,
+  });
+  return request;
 }
 
 describe('failure paths', () => {
@@ -289,11 +290,15 @@ describe('failure paths', () => {
       expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
 
       // an error event while a fill runs: the fill fails with the message, then works again
-      await startLongFill(b.page);
+      const filling = await startLongFill(b.page);
       await b.page.evaluate(() =>
         window.gapless.client.worker.dispatchEvent(new ErrorEvent('error', { message: 'simulated crash mid-fill' })),
       );
-      expect(await waitForStatus(b.page, /^Fill failed/)).toBe('Fill failed: the fill engine stopped.');
+      expect(await waitForRequest(b.page, filling - 1)).toMatchObject({
+        request: filling,
+        state: 'error',
+        text: 'Fill failed: the fill engine stopped.',
+      });
       expect(await errorMatching(b.page, /mid-fill/)).toBe(
         'The fill engine stopped: simulated crash mid-fill. A fresh one was started and your file is still open; you can fill again.',
       );
@@ -340,11 +345,15 @@ describe('failure paths', () => {
   it('Cancel during a long fill stops it at once; the next fill works', async () => {
     const b = await start();
     try {
-      await startLongFill(b.page);
+      const filling = await startLongFill(b.page);
       expect(await b.page.isEnabled('[data-testid=cancel-button]')).toBe(true);
       const t0 = Date.now();
       await b.page.click('[data-testid=cancel-button]');
-      expect(await waitForStatus(b.page, /^Fill cancelled\.$/, 10000)).toBe('Fill cancelled.');
+      expect(await waitForRequest(b.page, filling - 1, { timeout: 10000 })).toMatchObject({
+        request: filling,
+        state: 'cancelled',
+        text: 'Fill cancelled.',
+      });
       const cancelMs = Date.now() - t0;
       expect(cancelMs).toBeLessThan(2000);
       expect(await b.page.isHidden('[data-testid=error]')).toBe(true);
@@ -365,19 +374,13 @@ describe('failure paths', () => {
   it('a second file dropped during a fill: the fill is abandoned, the new file shown, a message says so', async () => {
     const b = await start();
     try {
-      await startLongFill(b.page);
-      await resetStatus(b.page);
-      await b.page.evaluate((text) => {
-        const dt = new DataTransfer();
-        dt.items.add(new File([text], 'dropped.trc', { type: 'text/plain' }));
-        const target = document.querySelector('.stage');
-        for (const type of ['dragenter', 'dragover', 'drop']) {
-          target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-        }
-      }, TINY_TRC);
-      expect(await waitForStatus(b.page, /^(Opened|Could not|Fill)/, 20000)).toMatch(
-        /^Opened dropped\.trc: 1 gap in 1 marker/,
-      );
+      const filling = await startLongFill(b.page);
+      // (a wait on text here could be answered by the fill's own progress,
+      // which kept coming until the drop was read)
+      await dropFiles(b.page, [['dropped.trc', TINY_TRC]]);
+      const opened = await waitForRequest(b.page, filling, { timeout: 20000 });
+      expect(opened.state).toBe('done');
+      expect(opened.text).toMatch(/^Opened dropped\.trc: 1 gap in 1 marker/);
       expect(await errorMatching(b.page, /was stopped/)).toBe(
         'The fill of "big.trc" was stopped because "dropped.trc" was opened; nothing from it was kept.',
       );

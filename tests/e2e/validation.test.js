@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startServer } from '../../scripts/web/serve.mjs';
 import { CSV_TRIAL, dataDir, repoRoot } from '../../scripts/web/data.mjs';
-import { canvasCoverage, chromiumAvailable, launch, waitForStatus } from './browser.js';
+import { afterRequest, chromiumAvailable, launch, waitForCoverage, waitForReady } from './browser.js';
 
 const data = dataDir();
 const withData = data ? it : it.skip;
@@ -29,9 +29,9 @@ const COLOURS = {
 
 async function fill(page, method) {
   await page.selectOption('[data-testid=method-select]', method);
-  await page.evaluate(() => (document.querySelector('[data-testid=status]').textContent = '…'));
-  await page.click('[data-testid=fill-button]');
-  return waitForStatus(page, /(filled|failed[.:].*)$/);
+  // the fill this click starts (its request on the status element), never
+  // the text of the fill before
+  return afterRequest(page, () => page.click('[data-testid=fill-button]'));
 }
 
 // Every gap mark: its class, the mm in its data, its tooltip, its colour.
@@ -78,13 +78,15 @@ describe('self-validation on the page', () => {
       try {
         const origin = new URL(server.url).origin;
         await b.page.goto(server.url);
-        await waitForStatus(b.page, /^Ready/);
-        await b.page.setInputFiles('[data-testid=file-input]', {
-          name: 'markers.csv',
-          mimeType: 'text/csv',
-          buffer: readFileSync(join(data, CSV_TRIAL)),
-        });
-        await waitForStatus(b.page, /^Opened markers\.csv: 34 gaps/);
+        await waitForReady(b.page);
+        const opened = await afterRequest(b.page, () =>
+          b.page.setInputFiles('[data-testid=file-input]', {
+            name: 'markers.csv',
+            mimeType: 'text/csv',
+            buffer: readFileSync(join(data, CSV_TRIAL)),
+          }),
+        );
+        expect(opened).toMatch(/^Opened markers\.csv: 34 gaps/);
         expect(await b.page.isHidden('#error-plot-panel')).toBe(true);
         expect(await b.page.isHidden('[data-testid=gap-legend]')).toBe(true);
         // before a fill every gap is red and carries no error
@@ -129,7 +131,7 @@ describe('self-validation on the page', () => {
         expect(plot.points).toBeGreaterThanOrEqual(2 * plot.series);
         expect(plot.labels).toContain('pca');
         expect(plot.labels).toContain('spline');
-        const drawn = await canvasCoverage(b.page, '[data-testid=error-plot] canvas');
+        const drawn = await waitForCoverage(b.page, 300, '[data-testid=error-plot] canvas');
         expect(drawn.width).toBeGreaterThan(200);
         expect(drawn.differ).toBeGreaterThan(300);
 
