@@ -3,7 +3,7 @@
 import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { startServer } from './serve.mjs';
-import { launch, waitForStatus } from '../../tests/e2e/browser.js';
+import { afterRequest, launch, waitForReady } from '../../tests/e2e/browser.js';
 
 const args = process.argv.slice(2);
 const flag = (name) => {
@@ -17,17 +17,18 @@ const server = await startServer();
 const b = await launch();
 try {
   await b.page.goto(server.url);
-  await waitForStatus(b.page, /^Ready/);
-  await b.page.setInputFiles('[data-testid=file-input]', {
-    name: basename(file),
-    mimeType: 'text/plain',
-    buffer: readFileSync(file),
-  });
-  console.log(await waitForStatus(b.page, /^(Opened|Could not)/));
+  await waitForReady(b.page);
+  const opened = await afterRequest(b.page, () =>
+    b.page.setInputFiles('[data-testid=file-input]', {
+      name: basename(file),
+      mimeType: 'text/plain',
+      buffer: readFileSync(file),
+    }),
+  );
+  console.log(opened);
   await b.page.screenshot({ path: out.replace(/\.png$/, '-opened.png') });
   if (method) await b.page.selectOption('[data-testid=method-select]', method);
-  await b.page.click('[data-testid=fill-button]');
-  console.log(await waitForStatus(b.page, /(filled|failed\.)$/));
+  console.log(await afterRequest(b.page, () => b.page.click('[data-testid=fill-button]')));
   if (frame)
     await b.page.evaluate(
       (f) =>
