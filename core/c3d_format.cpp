@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "text_util.h"
+
 namespace gapless::c3d {
 
 namespace {
@@ -138,8 +140,11 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
                         std::to_string(end) + ")");
     const std::string name = upper(bytes.substr(pos + 2, n));
     const int id_abs = id < 0 ? -id : id;
+    // Names are quoted escaped and short: in a corrupt section they are
+    // whatever bytes happen to sit there.
     const std::string label =
-        id < 0 ? "group '" + name + "'" : "parameter '" + group_names[id_abs] + ":" + name + "'";
+        id < 0 ? "group '" + text::quote(name) + "'"
+               : "parameter '" + text::quote(group_names[id_abs]) + ":" + text::quote(name) + "'";
     if (id < 0) {
       group_names[id_abs] = name;
     } else {

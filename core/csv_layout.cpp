@@ -184,7 +184,7 @@ Result<Layout> names_axis_layout(const std::vector<std::string_view>& names,
   if (c < axes.size() && derivative_order(axes[c]) > 0)
     return make_error(text::cell_error(
         line + 2, c + 1, unquote(axes[c]),
-        "starts marker '" + std::string(name_at(c).substr(0, 40)) +
+        "starts marker '" + text::quote(name_at(c)) +
             "' without its X, Y, Z positions (only velocity or acceleration exported?)"));
   if (derivatives == 0) {
     layout.coord_columns.clear();  // contiguous
@@ -266,7 +266,7 @@ Result<Layout> find_layout(const std::vector<std::string_view>& lines, char deli
       if (text::iequals(unquote(cells[0]), "Trajectories")) break;
     }
     if (t == lines.size())
-      return make_error("line " + std::to_string(i + 1) + ": '" + title +
+      return make_error("line " + std::to_string(i + 1) + ": '" + text::quote(title) +
                         "' section found but no 'Trajectories' section (Vicon export without "
                         "marker trajectories?)");
     if (t + 3 >= lines.size())

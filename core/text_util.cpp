@@ -184,19 +184,103 @@ bool parse_number(std::string_view s, double* value) {
 
 CellKind parse_cell(std::string_view cell, double* value) {
   cell = trim(cell);
-  if (cell.empty() || iequals(cell, "nan") || iequals(cell, "-nan")) {
+  if (cell.empty()) {
     *value = std::nan("");
     return CellKind::Missing;
   }
-  return parse_number(cell, value) ? CellKind::Number : CellKind::Invalid;
+  // Numbers first: they are nearly every cell, and no NaN spelling parses.
+  if (parse_number(cell, value)) return CellKind::Number;
+  if (is_nan_text(cell)) {
+    *value = std::nan("");
+    return CellKind::Missing;
+  }
+  return CellKind::Invalid;
+}
+
+namespace {
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// Strips one leading sign.
+std::string_view unsigned_part(std::string_view s) {
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) s.remove_prefix(1);
+  return s;
+}
+
+// MSVC's "1.#INF00": digits, '.', '#', then `word`, then optional digits.
+bool msvc_special(std::string_view s, std::string_view word) {
+  std::size_t i = 0;
+  while (i < s.size() && is_digit(s[i])) ++i;
+  if (i == 0 || s.substr(i, 2) != ".#") return false;
+  i += 2;
+  if (!iequals(s.substr(i, word.size()), word)) return false;
+  for (i += word.size(); i < s.size(); ++i)
+    if (!is_digit(s[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+bool is_nan_text(std::string_view s) {
+  s = unsigned_part(s);
+  if (iequals(s, "nan")) return true;
+  if (s.size() > 4 && iequals(s.substr(0, 4), "nan(") && s.back() == ')') {
+    // C99's nan(n-char-sequence): letters, digits and '_'.
+    for (char c : s.substr(4, s.size() - 5))
+      if (!(is_digit(c) || c == '_' || (lower(c) >= 'a' && lower(c) <= 'z'))) return false;
+    return true;
+  }
+  return msvc_special(s, "IND") || msvc_special(s, "QNAN") || msvc_special(s, "SNAN");
+}
+
+bool is_infinity_text(std::string_view s) {
+  s = unsigned_part(s);
+  return iequals(s, "inf") || iequals(s, "infinity") || msvc_special(s, "INF");
+}
+
+std::string quote(std::string_view s, std::size_t max_chars) {
+  std::string out;
+  std::size_t shown = 0, i = 0;
+  for (; i < s.size() && shown < max_chars; ++shown) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    // A whole UTF-8 sequence (a name like "Épaule") is one character.
+    std::size_t length = c >= 0xC2 && c <= 0xDF   ? 2
+                         : c >= 0xE0 && c <= 0xEF ? 3
+                         : c >= 0xF0 && c <= 0xF4 ? 4
+                                                  : 0;
+    for (std::size_t k = 1; k < length; ++k)
+      if (i + k >= s.size() || (static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) length = 0;
+    if (length > 0) {
+      out.append(s.substr(i, length));
+      i += length;
+      continue;
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02X", c);
+    out += hex;
+    ++i;
+  }
+  if (i < s.size()) out += "...";
+  return out;
 }
 
 std::string cell_error(std::size_t line, std::size_t column, std::string_view cell,
                        std::string_view problem) {
-  std::string shown(cell.substr(0, 40));
-  if (cell.size() > 40) shown += "...";
-  return "line " + std::to_string(line) + ", column " + std::to_string(column) + ": '" + shown +
-         "' " + std::string(problem);
+  return "line " + std::to_string(line) + ", column " + std::to_string(column) + ": '" +
+         quote(cell) + "' " + std::string(problem);
+}
+
+std::string coordinate_error(std::size_t line, std::size_t column, std::string_view cell) {
+  if (is_infinity_text(trim(cell)))
+    return cell_error(line, column, trim(cell),
+                      "is infinite; a marker coordinate must be a finite number or a missing "
+                      "value");
+  return cell_error(line, column, cell);
 }
 
 void DecimalStats::add(std::string_view s) {

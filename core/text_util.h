@@ -41,16 +41,36 @@ bool iequals(std::string_view a, std::string_view b);
 
 enum class CellKind { Number, Missing, Invalid };
 
-// Parses one coordinate cell. Padding is ignored; an empty cell or any case of
-// "NaN" is Missing; anything else that is not a finite number is Invalid.
+// Parses one coordinate cell. Padding is ignored; an empty cell or a NaN in
+// any spelling (see is_nan_text) is Missing; anything else that is not a
+// finite number is Invalid (coordinate_error says why).
 CellKind parse_cell(std::string_view cell, double* value);
+
+// A NaN as C libraries print it, in any case, with an optional sign: "NaN",
+// "nan(ind)" (glibc, MSVC), "-nan(snan)", and MSVC's old "-1.#IND",
+// "1.#QNAN", "1.#SNAN" with trailing digits ("-1.#IND00", "1.#QNAN0").
+// Lab software exported from Windows writes these for an unmeasured marker.
+bool is_nan_text(std::string_view trimmed);
+
+// An infinity as C libraries print it: "inf", "-Infinity", "1.#INF00".
+bool is_infinity_text(std::string_view trimmed);
 
 // Strict number parse of a trimmed cell (no NaN, no inf); false if not a number.
 bool parse_number(std::string_view cell, double* value);
 
-// "line 7, column 12: 'abc' is not a number" (line and column 1-based).
+// "line 7, column 12: 'abc' is not a number" (line and column 1-based). The
+// cell is shown through quote().
 std::string cell_error(std::size_t line, std::size_t column, std::string_view cell,
                        std::string_view problem = "is not a number");
+
+// cell_error for a coordinate cell that parse_cell found Invalid: an
+// infinity is named as such (a file can hold one; it is not a typo).
+std::string coordinate_error(std::size_t line, std::size_t column, std::string_view cell);
+
+// File content made safe to show in a message: at most `max_chars`
+// characters, "..." when cut; control bytes and bytes that are not UTF-8 are
+// written \xNN, so a binary file cannot put raw bytes on a terminal.
+std::string quote(std::string_view s, std::size_t max_chars = 20);
 
 // Tallies how coordinate cells are written so filled values can match them.
 class DecimalStats {
