@@ -8,6 +8,7 @@
 
 #include "c3d_format.h"
 #include "io.h"
+#include "row_writer.h"
 #include "text_util.h"
 
 namespace gapless {
@@ -240,6 +241,12 @@ Result<std::string> write_c3d(const Trial& trial) {
   if (trial.xyz.size() != frames * markers * 3 || trial.frame_numbers.size() != frames)
     return make_error("inconsistent trial: xyz and frame numbers disagree in length");
   if (trial.source.format == Format::C3d && trial.source.c3d_bytes) return rewrite_source(trial);
+  if (rows::source_texts_usable(trial)) {
+    // From a text file: measured coordinates of partial triplets stay.
+    Trial measured = trial;
+    measured.xyz = rows::measured_xyz(trial);
+    return write_fresh(measured);
+  }
   return write_fresh(trial);
 }
 

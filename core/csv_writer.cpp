@@ -23,7 +23,7 @@ Result<std::string> write_csv(const Trial& trial) {
     out.reserve(s.rows.size() * (s.rows[0].size() + 2));
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
-      rows::append_source_row(out, trial, f, format, s.missing_text, true, scratch);
+      rows::append_source_row(out, trial, f, format, s.missing_text, scratch);
       out += eol;
     }
     rows::append_lines(out, s.trailer_lines, eol);

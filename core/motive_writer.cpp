@@ -65,7 +65,7 @@ Result<std::string> write_motive(const Trial& trial) {
     out.reserve(s.rows.size() * (s.rows[0].size() + 2));
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
-      rows::append_source_row(out, trial, f, format, "", true, scratch);
+      rows::append_source_row(out, trial, f, format, "", scratch);
       out += eol;
     }
     rows::append_lines(out, s.trailer_lines, eol);

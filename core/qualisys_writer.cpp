@@ -55,7 +55,7 @@ Result<std::string> write_qualisys(const Trial& trial) {
     out.reserve(s.rows.size() * (s.rows[0].size() + 2));
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
-      rows::append_source_row(out, trial, f, format, s.missing_text, true, scratch);
+      rows::append_source_row(out, trial, f, format, s.missing_text, scratch);
       out += eol;
     }
     rows::append_lines(out, s.trailer_lines, eol);
@@ -73,7 +73,7 @@ Result<std::string> write_qualisys(const Trial& trial) {
     mm.units = "mm";
     mm.frame_numbers = trial.frame_numbers;
     mm.times = trial.times;
-    mm.xyz = trial.xyz;
+    mm.xyz = rows::measured_xyz(trial);  // the copy has no source rows to keep them
     for (double& v : mm.xyz) v *= scale;
     mm.source.decimals = trial.source.decimals;
     t = &mm;

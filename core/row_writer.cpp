@@ -67,26 +67,68 @@ void append_label(std::string& out, double value, std::string_view original, boo
   if (!std::isnan(value)) out += text::format_shortest(value);
 }
 
-void append_coordinate(std::string& out, double value, std::string_view original,
-                       bool have_original, bool trim_original, const NumberFormat& format,
-                       std::string_view missing, bool keep_missing_text, bool read_as_missing) {
-  if (have_original) {
+// How the reader saw coordinate k's triplet in the source row.
+struct Triplet {
+  bool partial = false;  // a number beside a missing or absent cell
+  bool zeros = false;    // exactly 0, 0, 0 (QTM's gap; a TRC read with zeros_missing)
+};
+
+Triplet source_triplet(const SourceInfo& s, const std::vector<std::string_view>& cells,
+                       std::size_t k) {
+  const std::size_t first = k - k % 3;
+  int numbers = 0, zeros = 0;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::size_t c = coord_column(s, first + a);
+    double v = 0;
+    if (c < cells.size() && text::parse_cell(cells[c], &v) == text::CellKind::Number) {
+      ++numbers;
+      zeros += v == 0 ? 1 : 0;
+    }
+  }
+  Triplet t;
+  t.partial = numbers > 0 && numbers < 3;
+  t.zeros = zeros == 3;
+  return t;
+}
+
+// Coordinate k of a row (`cells`: the source row, empty when unusable). The
+// rules, in order:
+//  - a cell whose value is unchanged keeps its text;
+//  - a measured cell of a partial triplet keeps its text whatever the value:
+//    the reader took the sample as missing, and a fill replaces only the
+//    coordinates the file lacks (the measured ones are the file's truth);
+//  - in the source row rewritten (`same_file`), a missing cell still missing
+//    keeps its text ("NaN" stays "NaN": OpenSim counts the cells of a row,
+//    and empty last cells change that count); in a fresh row it is `missing`;
+//  - in the source row, a number the reader took as missing for being
+//    0, 0, 0 (QTM's gap, a TRC read with zeros_missing) and no fill replaced
+//    keeps its text; a fill of it is written (the triplet is not partial).
+//    Not in a fresh row: in another format the zeros would read as a position;
+//  - otherwise a NaN is `missing` (deleted on purpose) and a value is the
+//    fill, formatted.
+void append_coordinate(std::string& out, const double value, const SourceInfo& s,
+                       const std::vector<std::string_view>& cells, std::size_t k, bool same_file,
+                       const NumberFormat& format, std::string_view missing) {
+  const std::size_t c = cells.empty() ? 0 : coord_column(s, k);
+  if (c < cells.size()) {
+    const std::string_view original = cells[c];
+    const std::string_view kept = same_file ? original : text::trim(original);
     double parsed = 0;
     const text::CellKind kind = text::parse_cell(original, &parsed);
     if (kind == text::CellKind::Number && text::same_bits(parsed, value)) {
-      out += trim_original ? text::trim(original) : original;
+      out += kept;
       return;
     }
     if (kind == text::CellKind::Missing && std::isnan(value)) {
-      out += keep_missing_text ? (trim_original ? text::trim(original) : original) : missing;
+      out += same_file ? kept : missing;
       return;
     }
-    if (kind == text::CellKind::Number && std::isnan(value) && read_as_missing) {
-      // A number the reader took as missing (one coordinate of a partial
-      // triplet, or a 0, 0, 0 "missing" marker) and no fill replaced: the
-      // file's own text stays.
-      out += trim_original ? text::trim(original) : original;
-      return;
+    if (kind == text::CellKind::Number) {
+      const Triplet t = source_triplet(s, cells, k);
+      if (t.partial || (same_file && t.zeros && std::isnan(value))) {
+        out += kept;
+        return;
+      }
     }
   }
   if (std::isnan(value)) {
@@ -96,28 +138,10 @@ void append_coordinate(std::string& out, double value, std::string_view original
   }
 }
 
-// Whether the reader may have read coordinate k's marker as missing: its
-// source triplet lacks a cell, or is exactly 0, 0, 0 (QTM's mark for a gap;
-// the other text readers take zeros as a position, so there a NaN over
-// zeros was deleted on purpose and is, rarely, written back as the zeros).
-// A full, non-zero triplet that is NaN in the trial was deleted on purpose.
-bool triplet_read_as_missing(const SourceInfo& s, const std::vector<std::string_view>& cells,
-                             std::size_t k) {
-  const std::size_t first = k - k % 3;
-  bool zeros = true;
-  for (std::size_t a = 0; a < 3; ++a) {
-    const std::size_t c = coord_column(s, first + a);
-    double v = 0;
-    if (c >= cells.size() || text::parse_cell(cells[c], &v) != text::CellKind::Number) return true;
-    zeros = zeros && v == 0;
-  }
-  return zeros;
-}
-
 }  // namespace
 
 void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
-                       const NumberFormat& format, std::string_view missing, bool keep_missing_text,
+                       const NumberFormat& format, std::string_view missing,
                        std::vector<std::string_view>& cells) {
   const SourceInfo& s = trial.source;
   text::split_cells(s.rows[frame], s.delimiter, cells);
@@ -143,8 +167,7 @@ void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
     } else if (static_cast<int>(c) == s.time_column && !trial.times.empty()) {
       append_label(out, trial.times[frame], original, have, false);
     } else if (k < coords && coord_column(s, k) == c) {
-      append_coordinate(out, xyz[k], original, have, false, format, missing, keep_missing_text,
-                        std::isnan(xyz[k]) && triplet_read_as_missing(s, cells, k));
+      append_coordinate(out, xyz[k], s, cells, k, true, format, missing);
     } else {
       out += original;
     }
@@ -188,9 +211,31 @@ void append_fresh_row(std::string& out, const Trial& trial, std::size_t frame, c
   for (std::size_t k = 0; k < markers * 3; ++k) {
     if (need_delimiter) out += delimiter;
     need_delimiter = true;
-    const bool have = original(static_cast<std::ptrdiff_t>(coord_column(s, k)), &t);
-    append_coordinate(out, xyz[k], t, have, true, format, missing, false, false);
+    append_coordinate(out, xyz[k], s, cells, k, false, format, missing);
   }
+}
+
+std::vector<double> measured_xyz(const Trial& trial) {
+  std::vector<double> xyz = trial.xyz;
+  if (!source_texts_usable(trial)) return xyz;
+  const SourceInfo& s = trial.source;
+  const std::size_t coords = trial.num_markers() * 3;
+  std::vector<std::string_view> cells;
+  for (std::size_t f = 0; f < trial.num_frames(); ++f) {
+    text::split_cells(s.rows[f], s.delimiter, cells);
+    double* p = xyz.data() + f * coords;
+    for (std::size_t k = 0; k < coords; k += 3) {
+      if (std::isnan(p[k]) || std::isnan(p[k + 1]) || std::isnan(p[k + 2])) continue;  // unfilled
+      if (!source_triplet(s, cells, k).partial) continue;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t c = coord_column(s, k + a);
+        double v = 0;
+        if (c < cells.size() && text::parse_cell(cells[c], &v) == text::CellKind::Number)
+          p[k + a] = v;
+      }
+    }
+  }
+  return xyz;
 }
 
 }  // namespace gapless::rows

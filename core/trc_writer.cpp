@@ -51,8 +51,9 @@ Result<std::string> write_trc(const Trial& trial) {
     const std::string_view eol = s.line_ending;
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
-      // Missing is always an empty field in our TRCs (OpenSim reads it as NaN).
-      rows::append_source_row(out, trial, f, format, "", false, scratch);
+      // Unfilled cells keep their text; a value that became missing takes the
+      // file's usual spelling of a gap ("" or "NaN"; OpenSim reads both).
+      rows::append_source_row(out, trial, f, format, s.missing_text, scratch);
       out += eol;
     }
     rows::append_lines(out, s.trailer_lines, eol);

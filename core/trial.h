@@ -48,9 +48,9 @@ struct SourceInfo {
   int decimals = 5;
   bool exponent_notation = false;
   char exponent_char = 'E';
-  // Text written for a cell that became missing. TRC always writes "" (an
-  // empty field, which OpenSim reads as NaN); CSV keeps the file's spelling
-  // ("NaN" in MATLAB exports, "" in Vicon's).
+  // Text written for a cell that became missing (a cell missing in the file
+  // keeps its own text): the file's usual spelling, "NaN" in MATLAB exports
+  // and some TRCs, "" in Vicon's; QTM's zero triplet; "" for Motive.
   std::string missing_text;
   // C3D (see c3d_reader.cpp): the whole file, shared by copies of the trial
   // and written back with only changed point samples re-encoded.
