@@ -218,9 +218,36 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
   std::vector<size_t> order = real;
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return gaps[a].length() > gaps[b].length(); });
+  // An edge gap's first simulated gap lies right beside it, on its measured
+  // side, and is an edge gap too (one-sided for every method): the frames
+  // nearest the trial's end are the situation the real fill faces, which
+  // interior gaps elsewhere are not (a runner leaving the volume, the last
+  // posture of a trial).
+  auto beside = [&](const Gap& real, int length, Gap* g) {
+    if (real.at_start == real.at_end) return false;
+    const int first = real.at_end ? real.start - length : real.end + 1;
+    const int last = first + length - 1;
+    const int lo = real.at_end ? first - 1 : first, hi = real.at_end ? last : last + 1;
+    if (lo < 0 || hi >= frames) return false;
+    for (int f = lo; f <= hi; ++f)
+      if (trial.missing(f, m) || taken[f]) return false;
+    for (int f = lo; f <= hi; ++f) taken[f] = 1;
+    g->marker = m;
+    g->start = first;
+    g->end = last;
+    g->at_start = real.at_start;
+    g->at_end = real.at_end;
+    return true;
+  };
   auto place = [&](size_t i, int length) {
     for (int k = 0; length >= 1 && k < per_gap; ++k) {
       if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) return;
+      Gap edge;
+      if (k == 0 && beside(gaps[i], length, &edge)) {
+        plan.sim.push_back(edge);
+        plan.owner.push_back(i);
+        continue;
+      }
       const int start = pick_position(runs, length, taken, rng);
       if (start < 0) return;
       Gap g;
