@@ -320,7 +320,14 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
                            " mm from the others beyond their own errors, more than its "
                            "validation expected (" +
                            mm_text(best.score.mean_error, mm) + " mm)");
-    if (best.expected > limit) {
+    bool accepted = false;
+    for (const auto& [name, start] : opt.accept)
+      accepted |= name == trial.markers[gap.marker] && start == gap.start;
+    if (best.expected > limit && accepted) {
+      r.warnings.push_back("accepted over the limit: " + std::string(method_name(best.method)) +
+                           " expects " + mm_text(best.expected, mm) + " mm > limit " +
+                           mm_text(opt.max_expected_error_mm, 1.0) + " mm");
+    } else if (best.expected > limit) {
       r.filled = false;
       r.over_limit = true;
       r.method = Method::Auto;

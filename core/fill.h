@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gaps.h"
@@ -68,6 +69,9 @@ struct FillOptions {
   // file units); such a gap stays a gap, its best fill held in the report.
   // Single methods fill regardless and report the same kind of expectation.
   double max_expected_error_mm = kDefaultMaxExpectedErrorMm;
+  // Gaps the user accepted explicitly (marker name, first frame index): auto
+  // writes their best candidate even over the limit, with a warning.
+  std::vector<std::pair<std::string, int>> accept;
 };
 
 // Expected error of one method for one gap, from self-validation (file units).

@@ -147,7 +147,21 @@ TEST(AutoTrust, AHopelessGapStaysAGapAboveTheLimitAndItsFillIsHeld) {
   EXPECT_NE(g.reason.find("> limit 5.0 mm"), std::string::npos) << g.reason;
   EXPECT_EQ(g.held.size(), 600u * 3);
   EXPECT_NE(g.held_method, Method::Auto);
-  for (int f = 300; f < 900; ++f) EXPECT_TRUE(t.missing(f, 0)) << "a gap over the limit stays a gap";
+  for (int f = 300; f < 900; ++f)
+    EXPECT_TRUE(t.missing(f, 0)) << "a gap over the limit stays a gap";
+  // Accepted explicitly: the held fill is written, with a warning.
+  Trial accepted = gapped;
+  o.accept = {{"M1", 300}};
+  Result<FillReport> ar = fill(accepted, o);
+  ASSERT_TRUE(ar.ok());
+  EXPECT_TRUE(ar->gaps[0].filled);
+  EXPECT_EQ(ar->gaps[0].method, g.held_method);
+  ASSERT_FALSE(ar->gaps[0].warnings.empty());
+  EXPECT_NE(ar->gaps[0].warnings.back().find("accepted over the limit"), std::string::npos);
+  for (int f = 300; f < 900; ++f)
+    for (int a = 0; a < 3; ++a)
+      ASSERT_EQ(accepted.at(f, 0, a), g.held[(f - 300) * 3 + a])
+          << "the held fill is what is written";
   // The user asked for pca alone: it fills, and states its expectation.
   Trial single = gapped;
   FillOptions po;

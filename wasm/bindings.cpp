@@ -149,6 +149,15 @@ bool read_options(const val& options, gapless::FillOptions* out, std::string* er
   o.second_weight = number_or(options, "secondWeight", o.second_weight);
   o.num_pcs = static_cast<int>(number_or(options, "numPcs", o.num_pcs));
   o.max_expected_error_mm = number_or(options, "maxExpectedErrorMm", o.max_expected_error_mm);
+  val accept = options["accept"];  // [{marker: name, start: 0-based frame}]
+  if (accept.isArray()) {
+    const int n = accept["length"].as<int>();
+    for (int i = 0; i < n; ++i) {
+      val a = accept[i];
+      if (a["marker"].isString() && a["start"].isNumber())
+        o.accept.push_back({a["marker"].as<std::string>(), a["start"].as<int>()});
+    }
+  }
   *out = o;
   return true;
 }
