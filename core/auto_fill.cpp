@@ -211,6 +211,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   for (size_t i = 0; i < gaps.size(); ++i) {
     const Gap& gap = gaps[i];
     std::vector<Candidate> cs;
+    const BodyCheck body = body_check(original, gap, mm);
     for (Method m : methods) {
       Candidate c;
       c.method = m;
@@ -249,7 +250,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       }
       if (c.filled()) {
         copy_in(scratch, gap, c.xyz);
-        c.off_body = leaves_body(scratch, checks, gap);
+        c.off_body = leaves_body(body, c.xyz);
       }
       cs.push_back(std::move(c));
     }
@@ -296,6 +297,8 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
                                  ")");
         r.held_method = held->method;
         r.held = held->xyz;
+        r.expected_mean = held->expected;
+        r.expected_max = held->expected_max;
       }
       report.gaps.push_back(std::move(r));
       continue;

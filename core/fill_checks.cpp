@@ -16,30 +16,8 @@ FillChecks fill_checks(const Trial& t, const std::vector<int>& gapped) {
   c.typical_step.assign(markers, kNaN);
   c.lo.assign(markers * 3, kNaN);
   c.hi.assign(markers * 3, kNaN);
-  c.mm_per_unit = mm_per_unit(t.units);
-  c.centroid.assign(static_cast<size_t>(frames) * 3, kNaN);
-  c.reach.assign(markers, kNaN);
-  for (int f = 0; f < frames; ++f) {
-    double s[3] = {0, 0, 0};
-    int n = 0;
-    for (int m = 0; m < markers; ++m) {
-      if (t.missing(f, m)) continue;
-      for (int a = 0; a < 3; ++a) s[a] += t.at(f, m, a);
-      ++n;
-    }
-    if (n)
-      for (int a = 0; a < 3; ++a) c.centroid[f * 3 + a] = s[a] / n;
-  }
   const int stride = std::max(1, frames / 20000);
   for (int m : gapped) {
-    double reach = 0;
-    for (int f = 0; f < frames; ++f) {
-      if (t.missing(f, m)) continue;
-      double e2 = 0;
-      for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f, m, a) - c.centroid[f * 3 + a], 2);
-      reach = std::max(reach, std::sqrt(e2));
-    }
-    c.reach[m] = reach;
     std::vector<double> steps;
     for (int f = 1; f < frames; f += stride) {
       if (t.missing(f, m) || t.missing(f - 1, m)) continue;
@@ -90,14 +68,51 @@ bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap) {
   return false;
 }
 
-bool leaves_body(const Trial& t, const FillChecks& c, const Gap& gap) {
+BodyCheck body_check(const Trial& t, const Gap& gap, double mm_per_unit) {
+  BodyCheck c;
+  const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
   const int m = gap.marker;
-  if (!std::isfinite(c.reach[m])) return false;
-  const double limit = 1.5 * c.reach[m] + 100.0 / (c.mm_per_unit > 0 ? c.mm_per_unit : 1.0);
-  for (int f = gap.start; f <= gap.end; ++f) {
+  std::vector<int> around;
+  for (int d = 0; d < markers; ++d) {
+    if (d == m) continue;
+    bool ok = true;
+    for (int f = gap.start; f <= gap.end && ok; ++f) ok = !t.missing(f, d);
+    if (ok) around.push_back(d);
+  }
+  if (around.size() < 3) return c;
+  auto centroid = [&](int f, double* out) {
+    for (int a = 0; a < 3; ++a) out[a] = 0;
+    for (int d : around)
+      for (int a = 0; a < 3; ++a) out[a] += t.at(f, d, a);
+    for (int a = 0; a < 3; ++a) out[a] /= static_cast<double>(around.size());
+  };
+  double reach = -1;
+  const int stride = std::max(1, frames / 20000);
+  for (int f = 0; f < frames; f += stride) {
+    if (t.missing(f, m)) continue;
+    bool ok = true;
+    for (int d : around) ok = ok && !t.missing(f, d);
+    if (!ok) continue;
+    double p[3];
+    centroid(f, p);
     double e2 = 0;
-    for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f, m, a) - c.centroid[f * 3 + a], 2);
-    if (e2 > limit * limit) return true;  // false for a NaN centroid
+    for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f, m, a) - p[a], 2);
+    reach = std::max(reach, std::sqrt(e2));
+  }
+  if (reach < 0) return c;
+  c.usable = true;
+  c.limit = 1.5 * reach + 100.0 / (mm_per_unit > 0 ? mm_per_unit : 1.0);
+  c.centroid.resize(static_cast<size_t>(gap.length()) * 3);
+  for (int f = gap.start; f <= gap.end; ++f) centroid(f, &c.centroid[(f - gap.start) * 3]);
+  return c;
+}
+
+bool leaves_body(const BodyCheck& c, const std::vector<double>& fill) {
+  if (!c.usable) return false;
+  for (size_t i = 0; i + 2 < fill.size() && i + 2 < c.centroid.size(); i += 3) {
+    double e2 = 0;
+    for (int a = 0; a < 3; ++a) e2 += std::pow(fill[i + a] - c.centroid[i + a], 2);
+    if (e2 > c.limit * c.limit) return true;
   }
   return false;
 }

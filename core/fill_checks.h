@@ -19,11 +19,6 @@ struct FillChecks {
   // were not asked for or never measured.
   std::vector<double> typical_step;
   std::vector<double> lo, hi;  // markers * 3
-  // Per frame: the centroid of the markers measured in it (NaN when none);
-  // per marker: its largest measured distance from that centroid.
-  std::vector<double> centroid;  // frames * 3
-  std::vector<double> reach;     // markers
-  double mm_per_unit = 1.0;
 };
 
 FillChecks fill_checks(const Trial& trial, const std::vector<int>& gapped_markers);
@@ -37,12 +32,20 @@ void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* j
 // motion outside the marker's measured range, on some axis.
 bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap);
 
-// Whether a filled sample of `gap` lies off the body: farther from the
-// frame's centroid of measured markers than 1.5 times the marker's measured
-// reach plus 100 mm. Walking or running carries a marker far outside the
-// range it was measured in, but never away from the body; a fill that does
-// has drifted.
-bool leaves_body(const Trial& t, const FillChecks& c, const Gap& gap);
+// Whether a fill of `gap` (gap.length() * 3 values) lies off the body:
+// in some frame farther from the centroid of the markers measured throughout
+// the gap than 1.5 times the marker's largest measured distance from that
+// centroid, plus 100 mm. Walking or running carries a marker far outside the
+// range it was measured in, but never away from the markers around it; a
+// fill that does has drifted. False when fewer than 3 markers are measured
+// throughout the gap (nothing to judge by).
+struct BodyCheck {
+  bool usable = false;
+  double limit = 0;              // file units
+  std::vector<double> centroid;  // gap.length() * 3
+};
+BodyCheck body_check(const Trial& t, const Gap& gap, double mm_per_unit);
+bool leaves_body(const BodyCheck& check, const std::vector<double>& fill);
 
 // The warning text for such a fill ("M frames a-b: ...").
 std::string range_warning(const Trial& t, const Gap& gap);
