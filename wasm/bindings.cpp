@@ -347,6 +347,14 @@ bool close_trial(int handle) { return opened_trials().erase(handle) > 0; }
 
 std::string version() { return "0.1.0"; }
 
+// The core's option defaults the page shows (so no default is a literal in
+// JS or HTML).
+val defaults() {
+  val out = val::object();
+  out.set("maxExpectedErrorMm", gapless::kDefaultMaxExpectedErrorMm);
+  return out;
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(gapless) {
@@ -356,4 +364,5 @@ EMSCRIPTEN_BINDINGS(gapless) {
   emscripten::function("fillOpened", &fill_opened);
   emscripten::function("closeTrial", &close_trial);
   emscripten::function("version", &version);
+  emscripten::function("defaults", &defaults);
 }

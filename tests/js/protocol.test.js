@@ -81,7 +81,14 @@ describe('createHandler (worker side)', () => {
     const handle = createHandler(async () => fakeEngine());
     const { sent, post } = collect();
     await handle({ id: 1, type: 'init' }, post);
-    expect(sent[0].msg).toEqual({ id: 1, type: 'ready', version: 'test' });
+    expect(sent[0].msg).toEqual({ id: 1, type: 'ready', version: 'test', defaults: {} });
+  });
+
+  it("init carries the core's option defaults", async () => {
+    const handle = createHandler(async () => ({ ...fakeEngine(), defaults: () => ({ maxExpectedErrorMm: 25 }) }));
+    const { sent, post } = collect();
+    await handle({ id: 1, type: 'init' }, post);
+    expect(sent[0].msg.defaults).toEqual({ maxExpectedErrorMm: 25 });
   });
 
   it('open replies with the trial, a skeleton and an up axis, transferring the arrays', async () => {

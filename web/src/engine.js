@@ -40,6 +40,8 @@ function safeCallback(onProgress) {
 export function createEngine(module) {
   return {
     version: () => module.version(),
+    // The core's option defaults: {maxExpectedErrorMm}.
+    defaults: () => (typeof module.defaults === 'function' ? module.defaults() : {}),
     // -> {markers, rate, units, format, extension, numFrames, frameNumbers,
     //     times, xyz, gaps, missingFraction, warnings, parseMs}
     parse(bytes) {

@@ -30,10 +30,14 @@ function num(value, fallback) {
 }
 
 // params: {sigmaMm, gappedWeight, distalThreshold, minCumSv, basis, near[],
-// second[], nearWeight, secondWeight, numPcs, validate} as read from the form.
+// second[], nearWeight, secondWeight, numPcs, validate, maxExpectedErrorMm}
+// as read from the form. maxExpectedErrorMm (auto's ceiling) is passed only
+// when it is a positive number: otherwise the core's default holds.
 export function buildFillOptions(choice, params = {}) {
   const c = METHOD_CHOICES.find((m) => m.value === choice) || METHOD_CHOICES[0];
   const options = { method: c.method };
+  const limit = num(params.maxExpectedErrorMm, NaN);
+  if (limit > 0) options.maxExpectedErrorMm = limit;
   if (c.method !== 'auto' && params.validate) options.validate = true;
   if (c.method === 'pca') {
     options.strategy = c.strategy;

@@ -6,7 +6,7 @@
 // Requests  {id, type: 'init'}
 //           {id, type: 'open', name, bytes: Uint8Array}
 //           {id, type: 'fill', options}
-// Replies   {id, type: 'ready', version}
+// Replies   {id, type: 'ready', version, defaults}
 //           {id, type: 'opened', trial, skeleton, upAxis}
 //           {id, type: 'progress', done, total, marker}
 //           {id, type: 'filled', xyz, report, outputBytes, extension, fillMs, timings}
@@ -66,7 +66,7 @@ export function createHandler(loadEngine) {
     try {
       if (type === 'init') {
         const e = await engine();
-        post({ id, type: 'ready', version: e.version() });
+        post({ id, type: 'ready', version: e.version(), defaults: e.defaults ? e.defaults() : {} });
       } else if (type === 'open') {
         const e = await engine();
         const bytes = msg.bytes instanceof Uint8Array ? msg.bytes : new Uint8Array(msg.bytes);
