@@ -25,6 +25,7 @@ const COLOURS = {
   fair: 'rgb(242, 178, 51)',
   poor: 'rgb(255, 96, 96)',
   none: 'rgb(125, 135, 148)',
+  held: 'rgb(176, 124, 240)',
 };
 
 async function fill(page, method) {
@@ -41,6 +42,7 @@ const marks = (page) =>
       error: el.dataset.error,
       mm: el.dataset.errorMm == null ? null : Number(el.dataset.errorMm),
       title: el.title,
+      warnings: Number(el.dataset.warnings || 0),
       colour: getComputedStyle(el).backgroundColor,
     })),
   );
@@ -101,9 +103,11 @@ describe('self-validation on the page', () => {
           expect(['good', 'fair', 'poor']).toContain(m.error);
           expect(m.colour).toBe(COLOURS[m.error]);
           expect(m.mm).toBeGreaterThanOrEqual(0);
-          expect(m.error).toBe(m.mm < 2 ? 'good' : m.mm < 10 ? 'fair' : 'poor');
+          // a gap with a warning is never green (issue 12)
+          const byError = m.mm < 2 ? 'good' : m.mm < 10 ? 'fair' : 'poor';
+          expect(m.error).toBe(m.warnings && byError === 'good' ? 'fair' : byError);
           expect(m.title).toMatch(
-            /: frames \d+–\d+ · filled by \w+, expected error \d+\.\d\d mm \(max \d+\.\d\d mm; \d+ simulated gaps? of \d+ frames?\)$/,
+            /: frames \d+–\d+ · filled by \w+, expected error \d+\.\d\d mm \(max \d+\.\d\d mm; \d+ simulated gaps? of \d+ frames?\)( · warning: .+)*$/,
           );
           expect(m.title).toContain(`expected error ${m.mm.toFixed(2)} mm`);
         }
@@ -111,12 +115,12 @@ describe('self-validation on the page', () => {
         // the same numbers as the table's expected-error column (this file is in mm)
         expect(await tableAgrees(b.page)).toBe(34);
 
-        // the legend: four classes whose counts add up to the gaps
+        // the legend: five classes whose counts add up to the gaps
         expect(await b.page.isVisible('[data-testid=gap-legend]')).toBe(true);
         const legend = await b.page.$$eval('[data-testid=gap-legend] .legend-item', (items) =>
           items.map((i) => [i.dataset.error, Number(i.textContent.match(/\((\d+)\)$/)[1])]),
         );
-        expect(legend.map(([k]) => k)).toEqual(['good', 'fair', 'poor', 'none']);
+        expect(legend.map(([k]) => k)).toEqual(['good', 'fair', 'poor', 'held', 'none']);
         expect(legend.reduce((s, [, n]) => s + n, 0)).toBe(34);
         for (const [k, n] of legend) expect(n).toBe(after.filter((m) => m.error === k).length);
 

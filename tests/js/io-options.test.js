@@ -64,6 +64,65 @@ describe('names and report', () => {
     expect(r.fillMs).toBe(12.3);
     expect(JSON.parse(JSON.stringify(r))).toEqual(r);
   });
+
+  it('rows and the JSON report carry the expectation in mm, every warning of a gap and what auto held back', () => {
+    const m = { ...trial, units: 'm' };
+    const rep = {
+      gaps: [
+        {
+          marker: 1,
+          start: 2,
+          end: 4,
+          method: 'pca',
+          filled: true,
+          reason: '',
+          expected: [{ method: 'pca', meanError: 0.002, maxError: 0.004, simulated: 2, length: 3 }],
+          expectedMeanMm: 2,
+          expectedMaxMm: 4,
+          gapWarnings: ['the fill jumps 12 ordinary steps at a border of the gap'],
+          overLimit: false,
+        },
+        {
+          marker: 0,
+          start: 5,
+          end: 9,
+          method: 'auto',
+          filled: false,
+          reason: 'not filled: best candidate pattern expects 40 mm > limit 25 mm',
+          expected: [{ method: 'pattern', meanError: 0.04, maxError: 0.09, meanErrorMm: 40, simulated: 2, length: 5 }],
+          expectedMeanMm: NaN,
+          expectedMaxMm: NaN,
+          gapWarnings: [],
+          overLimit: true,
+          heldMethod: 'pattern',
+        },
+      ],
+      warnings: [
+        'B frames 2-4: filled samples lie more than one range of motion outside the measured range; check this gap',
+      ],
+      filledCount: 1,
+      unfilledCount: 1,
+    };
+    const rows = gapRows(m, rep);
+    expect(rows[0]).toMatchObject({ expectedMeanMm: 2, expectedMaxMm: 4, overLimit: false });
+    expect(rows[0].warnings).toEqual([
+      'the fill jumps 12 ordinary steps at a border of the gap',
+      'filled samples lie more than one range of motion outside the measured range; check this gap',
+    ]);
+    expect(rows[1]).toMatchObject({ expectedMeanMm: null, overLimit: true, heldMethod: 'pattern', heldExpectedMm: 40 });
+    const r = buildReport({
+      fileName: 'w.trc',
+      outputName: 'w_filled.trc',
+      trial: m,
+      result: { report: rep },
+      options: {},
+      fillMs: 1,
+    });
+    expect(r.gaps[0]).toMatchObject({ expectedMeanMm: 2, expectedMaxMm: 4, warnings: rows[0].warnings });
+    expect(r.gaps[1]).toMatchObject({ overLimit: true, heldMethod: 'pattern', heldExpectedMm: 40 });
+    expect(r.gaps[1].expectedMeanMm).toBeUndefined();
+    expect(JSON.parse(JSON.stringify(r))).toEqual(r);
+  });
 });
 
 describe('fill options', () => {
@@ -97,6 +156,15 @@ describe('fill options', () => {
     expect(parameterGroups('auto')).toEqual([]);
     expect(buildFillOptions('auto', { validate: true })).toEqual({ method: 'auto' });
     expect(buildFillOptions('rigid', { validate: true })).toEqual({ method: 'rigid', validate: true });
+  });
+
+  it("auto's ceiling is passed when it is a positive number, otherwise the core's default holds", () => {
+    expect(buildFillOptions('auto', { maxExpectedErrorMm: '12.5' })).toEqual({
+      method: 'auto',
+      maxExpectedErrorMm: 12.5,
+    });
+    expect(buildFillOptions('auto', { maxExpectedErrorMm: '' })).toEqual({ method: 'auto' });
+    expect(buildFillOptions('auto', { maxExpectedErrorMm: '0' })).toEqual({ method: 'auto' });
   });
 
   it('suggests the nearest markers as neighbours', () => {

@@ -1,7 +1,7 @@
 // After a self-validated fill: the gap colours (gap-overview.js) and the
 // expected error against gap length (error-plot.js), from the report.
 import { describe, expect, it } from 'vitest';
-import { classifyGap, expectedErrorMm } from '../../web/src/gap-overview.js';
+import { ERROR_CLASSES, classifyGap, expectedErrorMm, gapWarnings } from '../../web/src/gap-overview.js';
 import { MIN_ERROR_MM, errorCurves, plotColumns } from '../../web/src/error-plot.js';
 
 const score = (method, meanError, length, simulated = 2, maxError = 2 * meanError) => ({
@@ -31,10 +31,92 @@ describe('gap colour by expected error', () => {
     // cm file: 0.5 cm = 5 mm
     expect(classifyGap(filled(0.5), 10).key).toBe('fair');
     const unfilled = { method: 'spline', filled: false, reason: 'not filled: needs data on both sides', expected: [] };
-    expect(classifyGap(unfilled)).toEqual({ key: 'poor', mm: null, text: 'not filled: needs data on both sides' });
+    expect(classifyGap(unfilled)).toEqual({
+      key: 'poor',
+      mm: null,
+      text: 'not filled: needs data on both sides',
+      warnings: [],
+    });
     expect(classifyGap({ method: 'pca', filled: true, expected: [] }).key).toBe('none');
     // a score with no simulated gap is no validation
     expect(classifyGap({ method: 'pca', filled: true, expected: [score('pca', 1, 10, 0)] }).key).toBe('none');
+  });
+});
+
+describe('gap colour from the report (issue 12)', () => {
+  const gap = (over) => ({
+    marker: 0,
+    start: 10,
+    end: 19,
+    method: 'pca',
+    filled: true,
+    expected: [score('pca', 0.0005, 10)],
+    expectedMeanMm: 0.5,
+    expectedMaxMm: 1.5,
+    gapWarnings: [],
+    overLimit: false,
+    ...over,
+  });
+
+  it('keeps the four classes and adds held, each with a legend label', () => {
+    expect(ERROR_CLASSES.map((c) => c.key)).toEqual(['good', 'fair', 'poor', 'held', 'none']);
+    expect(ERROR_CLASSES.find((c) => c.key === 'held').label).toBe('held: over the limit');
+  });
+
+  it('uses expectedMeanMm (mm whatever the units), not the candidate score', () => {
+    // the score says 0.5 m in a metre file; the report's expectation is 0.5 mm
+    const c = classifyGap(gap({ expected: [score('pca', 0.5, 10)] }), 1000);
+    expect(c.key).toBe('good');
+    expect(c.mm).toBe(0.5);
+    expect(c.text).toBe('filled by pca, expected error 0.50 mm (max 1.50 mm; 2 simulated gaps of 10 frames)');
+    expect(classifyGap(gap({ expectedMeanMm: 12 })).key).toBe('poor');
+    // no expectation (NaN from the core): not validated, never good
+    expect(classifyGap(gap({ expectedMeanMm: NaN, expectedMaxMm: NaN })).key).toBe('none');
+  });
+
+  it('a gap with a warning is at most fair, and says the warning', () => {
+    const c = classifyGap(gap({ gapWarnings: ['the fill jumps 68 ordinary steps at a border of the gap'] }));
+    expect(c.key).toBe('fair');
+    expect(c.warnings).toEqual(['the fill jumps 68 ordinary steps at a border of the gap']);
+    expect(c.text).toMatch(/ · warning: the fill jumps 68 ordinary steps at a border of the gap$/);
+    // a poor gap with a warning stays poor
+    expect(classifyGap(gap({ expectedMeanMm: 30, gapWarnings: ['x'] })).key).toBe('poor');
+  });
+
+  it('a filled gap expected over the limit is red; one held over the limit is held, not plain not-filled', () => {
+    expect(classifyGap(gap({ expectedMeanMm: 1.5 }), 1, { limitMm: 1 }).key).toBe('poor');
+    const held = gap({
+      filled: false,
+      method: 'auto',
+      overLimit: true,
+      heldMethod: 'pattern',
+      reason: 'not filled: best candidate pattern expects 111 mm > limit 25 mm',
+      expectedMeanMm: NaN,
+      expected: [{ method: 'pattern', meanError: 111, maxError: 300, meanErrorMm: 111, simulated: 2, length: 10 }],
+    });
+    const c = classifyGap(held);
+    expect(c.key).toBe('held');
+    expect(c.mm).toBe(111);
+    expect(c.text).toBe('held: over the limit, not filled: best candidate pattern expects 111 mm > limit 25 mm');
+    expect(classifyGap({ ...held, overLimit: false }).key).toBe('poor');
+    // the report's expectation of the held fill (raised over the candidate's score) comes first
+    expect(classifyGap({ ...held, expectedMeanMm: 140, expectedMaxMm: 400 }).mm).toBe(140);
+  });
+
+  it("the report's warnings that name the gap belong to it, once", () => {
+    const g = gap({ gapWarnings: ['filled samples lie more than one range of motion outside the measured range'] });
+    const reportWarnings = [
+      'M frames 10-19: filled samples lie more than one range of motion outside the measured range; check this gap',
+      'M frames 30-39: something else',
+      'N frames 10-19: another marker',
+    ];
+    expect(gapWarnings(g, { reportWarnings, markerName: 'M' })).toEqual([
+      'filled samples lie more than one range of motion outside the measured range; check this gap',
+    ]);
+    const c = classifyGap(gap(), 1, { reportWarnings, markerName: 'M' });
+    expect(c.key).toBe('fair');
+    expect(c.warnings.length).toBe(1);
+    expect(gapWarnings(gap(), { reportWarnings, markerName: 'N' })).toEqual(['another marker']);
   });
 });
 

@@ -1,44 +1,103 @@
 // One row per marker across the trial's duration, its gaps drawn as marks
 // (red before a fill). After a fill each mark takes the colour of its
-// expected error, the self-validation score of the method that filled it:
-// green under 2 mm, amber under 10 mm, red from 10 mm or not filled, grey
-// when filled without validation. Clicking a row (or Enter on it) selects
+// expected error (the chosen fill's expectation in mm from the report):
+// green under 2 mm, amber under 10 mm, red from 10 mm, over the limit or not
+// filled, purple when auto held its fill back because the expectation is
+// over the limit, grey when filled without validation. A gap with a warning
+// is at most amber, never green. Clicking a row (or Enter on it) selects
 // that marker.
 
 // Upper bounds (mm, exclusive) of the good and fair classes.
 export const ERROR_CLASSES = [
   { key: 'good', label: '< 2 mm', below: 2 },
-  { key: 'fair', label: '2–10 mm', below: 10 },
+  { key: 'fair', label: '2–10 mm or a warning', below: 10 },
   { key: 'poor', label: '≥ 10 mm or not filled', below: Infinity },
+  { key: 'held', label: 'held: over the limit' },
   { key: 'none', label: 'filled, not validated' },
 ];
 
-// A reported gap's expected error: the mean error on simulated gaps of the
-// method that filled it, in mm; null when that method was not validated.
+// A reported gap's expected error in mm: the report's expectation of the
+// chosen fill (expectedMeanMm / expectedMaxMm, mm whatever the file's units)
+// with the candidate's score (simulated gaps, length); null when the fill
+// has no expectation. Reports without expectedMeanMm fall back to the
+// method's score in file units (× mmPerUnit).
 export function expectedErrorMm(gap, mmPerUnit = 1) {
   const score = (gap.expected || []).find(
     (e) => e.method === gap.method && e.simulated > 0 && Number.isFinite(e.meanError),
   );
+  if (gap.expectedMeanMm !== undefined) {
+    if (!Number.isFinite(gap.expectedMeanMm)) return null;
+    const max = Number.isFinite(gap.expectedMaxMm) ? gap.expectedMaxMm : NaN;
+    return { mean: gap.expectedMeanMm, max, score: score || null };
+  }
   return score ? { mean: score.meanError * mmPerUnit, max: score.maxError * mmPerUnit, score } : null;
 }
 
-// -> {key: 'good'|'fair'|'poor'|'none', mm (or null), text (for the tooltip)}
-export function classifyGap(gap, mmPerUnit = 1) {
+// The report-level warnings that name a gap ("<marker> frames <start>-<end>:
+// ...", 0-based frames, as the core writes them), their text after the name.
+function reportWarningsFor(gap, reportWarnings, markerName) {
+  if (markerName == null) return [];
+  const prefix = `${markerName} frames ${gap.start}-${gap.end}: `;
+  return (reportWarnings || []).filter((w) => String(w).startsWith(prefix)).map((w) => String(w).slice(prefix.length));
+}
+
+// Every warning about a gap: its own (gapWarnings) and the report's that
+// name it, each once (a report warning that only repeats a gap warning,
+// e.g. with "; check this gap" added, is kept in its longer form).
+export function gapWarnings(gap, { reportWarnings = [], markerName = null } = {}) {
+  const own = (gap.gapWarnings || []).map(String);
+  const named = reportWarningsFor(gap, reportWarnings, markerName);
+  const out = own.filter((w) => !named.some((n) => n !== w && n.startsWith(w)));
+  for (const n of named) if (!out.includes(n)) out.push(n);
+  return out;
+}
+
+// The reason of an unfilled gap without its "not filled:" prefix.
+export function reasonText(reason) {
+  return (
+    String(reason || '')
+      .replace(/^\s*not filled:\s*/i, '')
+      .trim() || 'unknown reason'
+  );
+}
+
+// -> {key: 'good'|'fair'|'poor'|'held'|'none', mm (or null), text (for the
+// tooltip), warnings}. `reportWarnings` and `markerName` attach the report's
+// warnings that name this gap; `limitMm` (the fill's maxExpectedErrorMm):
+// a filled gap expected over it is red.
+export function classifyGap(gap, mmPerUnit = 1, { reportWarnings = [], markerName = null, limitMm = null } = {}) {
+  const warnings = gapWarnings(gap, { reportWarnings, markerName });
+  const withWarnings = (text) => (warnings.length ? `${text} · warning: ${warnings.join(' · warning: ')}` : text);
   if (!gap.filled) {
-    const reason = String(gap.reason || '').replace(/^\s*not filled:\s*/i, '') || 'unknown reason';
-    return { key: 'poor', mm: null, text: `not filled: ${reason}` };
+    const key = gap.overLimit ? 'held' : 'poor';
+    const mm = gap.overLimit ? heldExpectedMm(gap) : null;
+    const text = `${gap.overLimit ? 'held: over the limit, ' : ''}not filled: ${reasonText(gap.reason)}`;
+    return { key, mm, text: withWarnings(text), warnings };
   }
   const e = expectedErrorMm(gap, mmPerUnit);
-  if (!e) return { key: 'none', mm: null, text: `filled by ${gap.method}, not validated` };
-  const key = ERROR_CLASSES.find((c) => e.mean < c.below).key;
-  const n = e.score.simulated;
+  if (!e) return { key: 'none', mm: null, text: withWarnings(`filled by ${gap.method}, not validated`), warnings };
+  let key = ERROR_CLASSES.find((c) => e.mean < c.below)?.key || 'poor';
+  if (Number.isFinite(limitMm) && e.mean > limitMm) key = 'poor';
+  if (warnings.length && key === 'good') key = 'fair';
+  const n = e.score ? e.score.simulated : 0;
+  const len = e.score ? e.score.length : 0;
+  const max = Number.isFinite(e.max) ? `max ${e.max.toFixed(2)} mm; ` : '';
+  const basis = e.score ? `(${max}${n} simulated gap${n === 1 ? '' : 's'} of ${len} frame${len === 1 ? '' : 's'})` : '';
   return {
     key,
     mm: e.mean,
-    text:
-      `filled by ${gap.method}, expected error ${e.mean.toFixed(2)} mm ` +
-      `(max ${e.max.toFixed(2)} mm; ${n} simulated gap${n === 1 ? '' : 's'} of ${e.score.length} frame${e.score.length === 1 ? '' : 's'})`,
+    text: withWarnings(`filled by ${gap.method}, expected error ${e.mean.toFixed(2)} mm ${basis}`.trim()),
+    warnings,
   };
+}
+
+// The expectation (mm) of the fill auto held back: the report's (the core
+// gives a held gap the expectation that was over the limit), else its
+// candidate's score.
+export function heldExpectedMm(gap) {
+  if (Number.isFinite(gap.expectedMeanMm)) return gap.expectedMeanMm;
+  const e = (gap.expected || []).find((c) => c.method === gap.heldMethod && Number.isFinite(c.meanErrorMm));
+  return e ? e.meanErrorMm : null;
 }
 
 export class GapOverview {
@@ -68,6 +127,7 @@ export class GapOverview {
     this.rows = [];
     this.marks = new Map();
     this.numFrames = numFrames;
+    this.markerNames = markers;
     const byMarker = markers.map(() => []);
     gaps.forEach((g, index) => byMarker[g.marker].push({ ...g, index }));
     const fragment = document.createDocumentFragment();
@@ -106,12 +166,13 @@ export class GapOverview {
 
   // After a fill: colour each reported gap by its expected error (see
   // classifyGap); `mmPerUnit` converts the report's file units.
-  setStatus(reportGaps, { mmPerUnit = 1 } = {}) {
-    const counts = { good: 0, fair: 0, poor: 0, none: 0 };
+  // `reportWarnings`, `markers` (names) and `limitMm` as classifyGap takes them.
+  setStatus(reportGaps, { mmPerUnit = 1, reportWarnings = [], markers = this.markerNames || [], limitMm = null } = {}) {
+    const counts = Object.fromEntries(ERROR_CLASSES.map((c) => [c.key, 0]));
     for (const g of reportGaps) {
       const mark = this.marks.get(`${g.marker}:${g.start}`);
       if (!mark) continue;
-      const c = classifyGap(g, mmPerUnit);
+      const c = classifyGap(g, mmPerUnit, { reportWarnings, markerName: markers[g.marker], limitMm });
       counts[c.key]++;
       mark.classList.toggle('filled', !!g.filled);
       mark.classList.toggle('unfilled', !g.filled);
@@ -120,6 +181,8 @@ export class GapOverview {
       if (c.mm != null) mark.dataset.errorMm = String(c.mm);
       else delete mark.dataset.errorMm;
       mark.title = `${mark.dataset.title} · ${c.text}`;
+      mark.classList.toggle('warned', c.warnings.length > 0);
+      mark.dataset.warnings = String(c.warnings.length);
     }
     return counts;
   }

@@ -1,3 +1,6 @@
+import { expectedErrorMm, gapWarnings, heldExpectedMm } from './gap-overview.js';
+import { mmPerUnit as mmPerUnitOf } from './geometry.js';
+
 // File in, files out: drop anywhere / picker, downloads via Blob URLs that
 // are revoked once the download has started, and the JSON fill report.
 
@@ -33,10 +36,15 @@ function expectedError(gap) {
 }
 
 // One row per gap for the table and the JSON report. Frames are the file's
-// own frame numbers; seconds from the rate (or the time column).
+// own frame numbers; seconds from the rate (or the time column). Each row
+// carries the chosen fill's expectation in mm (null if none), every warning
+// about the gap (its own and the report's that name it), and, for a gap
+// auto held back over the limit, the held method and its expectation.
 export function gapRows(trial, report) {
   const rate = trial.rate > 0 ? trial.rate : 0;
+  const scale = mmPerUnitOf(trial.units);
   return report.gaps.map((g) => {
+    const e = expectedErrorMm(g, scale);
     const first = trial.frameNumbers[g.start] ?? g.start + 1;
     const last = trial.frameNumbers[g.end] ?? g.end + 1;
     const frames = g.end - g.start + 1;
@@ -51,6 +59,12 @@ export function gapRows(trial, report) {
       status: g.filled ? 'filled' : `not filled: ${reasonText(g.reason)}`,
       filled: !!g.filled,
       expectedError: expectedError(g),
+      expectedMeanMm: e ? e.mean : null,
+      expectedMaxMm: e && Number.isFinite(e.max) ? e.max : null,
+      warnings: gapWarnings(g, { reportWarnings: report.warnings, markerName: trial.markers[g.marker] }),
+      overLimit: !!g.overLimit,
+      heldMethod: g.heldMethod || null,
+      heldExpectedMm: g.overLimit ? heldExpectedMm(g) : null,
     };
   });
 }
@@ -69,10 +83,20 @@ export function buildReport({ fileName, outputName, trial, result, options, fill
     filled: result.report.filledCount,
     notFilled: result.report.unfilledCount,
     warnings: result.report.warnings,
-    gaps: gapRows(trial, result.report).map(({ markerIndex, filled, expectedError, ...row }, i) => {
+    gaps: gapRows(trial, result.report).map((r, i) => {
+      const { markerIndex, filled, expectedError, expectedMeanMm, expectedMaxMm, warnings, overLimit, ...rest } = r;
+      const { heldMethod, heldExpectedMm: heldMm, ...row } = rest;
       const g = result.report.gaps[i];
       const out = { ...row };
       if (expectedError != null) out.expectedError = round(expectedError, 4);
+      if (expectedMeanMm != null) out.expectedMeanMm = round(expectedMeanMm, 4);
+      if (expectedMaxMm != null) out.expectedMaxMm = round(expectedMaxMm, 4);
+      if (warnings.length) out.warnings = warnings;
+      if (overLimit) {
+        out.overLimit = true;
+        out.heldMethod = heldMethod;
+        if (heldMm != null) out.heldExpectedMm = round(heldMm, 4);
+      }
       if (g.expected && g.expected.length) out.validation = g.expected;
       if (Number.isFinite(g.jumpStart)) out.jumpStart = round(g.jumpStart, 3);
       if (Number.isFinite(g.jumpEnd)) out.jumpEnd = round(g.jumpEnd, 3);

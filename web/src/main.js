@@ -5,7 +5,7 @@ import { GaplessClient, CancelledError, EngineStoppedError } from './protocol.js
 import { createWorker } from './worker-factory.js';
 import { Viewer } from './viewer.js';
 import { MarkerCharts } from './charts.js';
-import { GapOverview, renderErrorLegend } from './gap-overview.js';
+import { GapOverview, classifyGap, renderErrorLegend } from './gap-overview.js';
 import { ErrorPlot } from './error-plot.js';
 import { mmPerUnit } from './geometry.js';
 import { allSampleKinds, gapIntervals, markerSeries, timeAxis } from './chart-data.js';
@@ -42,6 +42,9 @@ const ui = {
   upAxis: $('up-axis'),
   chart: $('chart'),
   table: $('gap-table'),
+  held: $('held-gaps'),
+  heldPanel: $('held-panel'),
+  maxExpected: $('max-expected-error'),
   near: $('p-near'),
   second: $('p-second'),
   suggest: $('suggest-button'),
@@ -62,6 +65,8 @@ const state = {
   busy: false,
   opening: false, // a file is being read: the fill button stays off
   abandoned: false, // the running fill was stopped because another file was opened
+  defaults: {}, // the core's option defaults (the module's defaults())
+  accepted: [], // gaps held over the limit that the user accepted: [{marker: name, start}]
 };
 
 // A worker that dies or whose engine breaks is replaced by the client; the
@@ -178,7 +183,14 @@ function currentOptions() {
     secondWeight: $('p-second-weight').value,
     numPcs: $('p-num-pcs').value,
     validate: $('p-validate').checked,
+    maxExpectedErrorMm: ui.maxExpected.value,
   });
+}
+
+// The ceiling (mm) a fill ran with: its option, else the core's default.
+function limitOf(options) {
+  const x = options && options.maxExpectedErrorMm;
+  return Number.isFinite(x) ? x : state.defaults.maxExpectedErrorMm;
 }
 
 function fillNeighbourPickers(markers) {
@@ -297,6 +309,7 @@ function showTrial(reply) {
   state.trial = trial;
   state.skeleton = reply.skeleton;
   state.filled = null;
+  state.accepted = [];
   state.frame = 0;
   state.t = timeAxis(trial.numFrames, trial.rate, trial.times);
   state.kinds = allSampleKinds(trial.xyz, null, trial.markers.length, trial.numFrames);
@@ -305,6 +318,7 @@ function showTrial(reply) {
   overview.setTrial(trial.markers, trial.numFrames, trial.gaps);
   renderValidation(null);
   renderGapTable(null);
+  renderHeld(null);
   ui.upAxis.value = reply.upAxis;
   if (viewer) {
     viewer.setTrial({
@@ -487,7 +501,9 @@ document.addEventListener('keydown', (e) => {
 
 // ---------- fill / cancel
 
-async function fill() {
+// `options`: those of the form unless given (an Accept re-runs the last
+// fill's options with its accept list).
+async function fill(options = currentOptions()) {
   if (!state.trial || state.busy) return;
   clearError();
   state.busy = true;
@@ -503,7 +519,6 @@ async function fill() {
     if (!isCurrent(request) && !state.abandoned && ui.status.dataset.state !== 'busy') request = beginStatus(text);
     setStatus(request, text, stateName, fillMs);
   };
-  const options = currentOptions();
   try {
     if (!state.workerHasFile) {
       await client.open(state.file.name, state.file.bytes);
@@ -535,6 +550,7 @@ async function fill() {
     state.abandoned = false;
     ui.fill.disabled = !state.trial || state.opening;
     ui.cancel.disabled = true;
+    for (const b of ui.held.querySelectorAll('[data-testid=accept-gap]')) b.disabled = false;
   }
 }
 
@@ -542,10 +558,13 @@ async function fill() {
 function showFilled(reply, options) {
   const t = state.trial;
   state.filled = { ...reply, options };
+  // the gaps accepted are those this fill was asked to write
+  state.accepted = (options.accept || []).map((a) => ({ ...a }));
   state.kinds = allSampleKinds(t.xyz, reply.xyz, t.markers.length, t.numFrames);
   viewer?.updateData(reply.xyz, state.kinds);
   renderValidation(reply.report, options);
-  renderGapTable(reply.report);
+  renderGapTable(reply.report, options);
+  renderHeld(reply.report, options);
   renderCharts();
   ui.progress.max = 1;
   ui.progress.value = 1;
@@ -571,7 +590,12 @@ function renderValidation(report, options) {
     return;
   }
   const scale = mmPerUnit(state.trial.units);
-  renderErrorLegend($('gap-legend'), overview.setStatus(report.gaps, { mmPerUnit: scale }));
+  const counts = overview.setStatus(report.gaps, {
+    mmPerUnit: scale,
+    reportWarnings: report.warnings,
+    limitMm: limitOf(options),
+  });
+  renderErrorLegend($('gap-legend'), counts);
   const validated = options.method === 'auto' || !!options.validate;
   panel.hidden = !validated;
   if (validated) {
@@ -579,7 +603,26 @@ function renderValidation(report, options) {
   } else errorPlot.clear();
 }
 
-function renderGapTable(report) {
+// One warning, as shown beside its gap (table, held list).
+function warningItem(text) {
+  const item = document.createElement('span');
+  item.className = 'gap-warning';
+  item.setAttribute('data-testid', 'gap-warning');
+  item.title = text;
+  item.textContent = `⚠ ${text}`;
+  return item;
+}
+
+function warningsCell(warnings) {
+  const td = document.createElement('td');
+  td.className = 'warnings';
+  td.append(...warnings.map(warningItem));
+  return td;
+}
+
+// The gap table: a row per gap, coloured as its overview mark (classifyGap),
+// its expected error in mm, its warnings beside it.
+function renderGapTable(report, options) {
   const tbody = ui.table.tBodies[0];
   if (!report) {
     tbody.replaceChildren();
@@ -587,14 +630,23 @@ function renderGapTable(report) {
     return;
   }
   const rows = gapRows(state.trial, report);
+  const scale = mmPerUnit(state.trial.units);
+  const limitMm = limitOf(options);
   tbody.replaceChildren(
     ...rows.map((r, i) => {
+      const g = report.gaps[i];
+      const c = classifyGap(g, scale, { reportWarnings: report.warnings, markerName: r.marker, limitMm });
       const tr = document.createElement('tr');
-      tr.className = r.filled ? 'ok' : 'bad';
+      tr.className = `${r.filled ? 'ok' : 'bad'} err-${c.key}`;
       tr.tabIndex = 0;
       tr.dataset.marker = String(r.markerIndex);
-      tr.dataset.start = String(report.gaps[i].start);
-      const err = r.expectedError == null ? '—' : `${r.expectedError.toFixed(2)} ${state.trial.units}`;
+      tr.dataset.start = String(g.start);
+      tr.dataset.error = c.key;
+      tr.dataset.warnings = String(r.warnings.length);
+      tr.title = c.text;
+      const err = r.expectedMeanMm == null ? '—' : `${r.expectedMeanMm.toFixed(2)} mm`;
+      // (a held gap's status is the core's reason, "not filled: best candidate
+      // X expects Y mm > limit Z mm"; the row's class says held)
       const cells = [r.marker, r.firstFrame, r.lastFrame, r.frames, r.seconds ?? '—', r.method, r.status, err];
       cells.forEach((v, k) => {
         const td = document.createElement('td');
@@ -602,10 +654,76 @@ function renderGapTable(report) {
         if (k === 6) td.className = 'status';
         tr.appendChild(td);
       });
+      tr.appendChild(warningsCell(r.warnings));
       return tr;
     }),
   );
   ui.table.dataset.rows = String(rows.length);
+}
+
+const isAccepted = (name, start) => state.accepted.some((a) => a.marker === name && a.start === start);
+
+// Gaps auto held back over the limit, and those accepted since: a row each
+// with the held method, its expectation and the limit; Accept re-runs the
+// fill with that gap accepted.
+function renderHeld(report, options) {
+  const tbody = ui.held.tBodies[0];
+  const rows = report ? gapRows(state.trial, report) : [];
+  const limitMm = limitOf(options);
+  const shown = rows
+    .map((r, i) => ({ r, g: report.gaps[i] }))
+    .filter(({ r, g }) => (r.overLimit && !r.filled) || (r.filled && isAccepted(r.marker, g.start)));
+  tbody.replaceChildren(
+    ...shown.map(({ r, g }) => {
+      const accepted = r.filled;
+      const tr = document.createElement('tr');
+      tr.dataset.marker = String(r.markerIndex);
+      tr.dataset.start = String(g.start);
+      tr.dataset.state = accepted ? 'accepted' : 'held';
+      const mm = accepted ? r.expectedMeanMm : r.heldExpectedMm;
+      const cells = [
+        r.marker,
+        `${r.firstFrame}–${r.lastFrame}`,
+        (accepted ? r.method : r.heldMethod) || '—',
+        mm == null ? '—' : `${mm.toFixed(2)} mm`,
+        Number.isFinite(limitMm) ? `${limitMm} mm` : '—',
+      ];
+      for (const v of cells) {
+        const td = document.createElement('td');
+        td.textContent = String(v);
+        tr.appendChild(td);
+      }
+      const td = document.createElement('td');
+      td.className = 'status';
+      if (accepted) {
+        td.append('accepted ');
+      } else {
+        const button = document.createElement('button');
+        button.type = 'button';
+        button.textContent = 'Accept';
+        button.setAttribute('data-testid', 'accept-gap');
+        button.title = `Fill this gap with ${r.heldMethod} anyway (re-runs the fill)`;
+        button.disabled = state.busy;
+        button.addEventListener('click', () => acceptGap(r.marker, g.start));
+        td.append(button);
+      }
+      td.append(...r.warnings.map(warningItem));
+      tr.appendChild(td);
+      return tr;
+    }),
+  );
+  ui.held.dataset.rows = String(shown.length);
+  ui.heldPanel.hidden = shown.length === 0;
+}
+
+// Accepts a held gap: the last fill again, with the same options and every
+// gap accepted so far.
+function acceptGap(name, start) {
+  if (!state.filled || state.busy) return;
+  const accept = state.accepted.map((a) => ({ ...a }));
+  if (!isAccepted(name, start)) accept.push({ marker: name, start });
+  for (const b of ui.held.querySelectorAll('[data-testid=accept-gap]')) b.disabled = true;
+  return fill({ ...state.filled.options, accept });
 }
 
 ui.table.addEventListener('click', (e) => {
@@ -615,7 +733,11 @@ ui.table.addEventListener('click', (e) => {
   setFrame(Number(tr.dataset.start));
 });
 
-ui.fill.addEventListener('click', fill);
+ui.fill.addEventListener('click', () =>
+  fill(
+    state.accepted.length ? { ...currentOptions(), accept: state.accepted.map((a) => ({ ...a })) } : currentOptions(),
+  ),
+);
 ui.cancel.addEventListener('click', () => {
   ui.cancel.disabled = true;
   client.cancel();
@@ -708,8 +830,17 @@ window.addEventListener('resize', () => {
   errorPlot.resize();
 });
 
+// The core's defaults for the fields that show them (never a literal here).
+function showDefaults(reply) {
+  state.defaults = (reply && reply.defaults) || {};
+  const limit = state.defaults.maxExpectedErrorMm;
+  if (ui.maxExpected.value === '' && Number.isFinite(limit)) ui.maxExpected.value = String(limit);
+  if (Number.isFinite(limit)) ui.maxExpected.placeholder = String(limit);
+}
+
 client.ready.then(
-  () => {
+  (reply) => {
+    showDefaults(reply);
     setStatus(0, 'Ready. Open a trial (TRC, C3D, CSV or TSV) to begin.', 'done');
   },
   (e) => {
