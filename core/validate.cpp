@@ -326,30 +326,34 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
     sc.mean_error = mean, sc.max_error = max, sc.length = l;
     return sc;
   }
-  std::sort(shorter.begin(), shorter.end());
-  double b = 1.0;
-  if (shorter.size() >= 2) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    int n = 0;
-    for (int l : shorter) {
-      double m = 0, x = 0;
-      at_length(l, false, &m, &x);
-      if (!(m > 0)) continue;
-      const double lx = std::log(static_cast<double>(l)), ly = std::log(m);
-      sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
-    }
-    const double den = n * sxx - sx * sx;
-    if (n >= 2 && den > 0) b = (n * sxy - sx * sy) / den;
+  // Every shorter simulated gap is a point (log length, log error): b is
+  // their least-squares slope (clamped), and the level is fitted through all
+  // of them with that slope, so no single simulated gap decides.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, ratio = 1.0;
+  int n = 0, longest = 0;
+  for (const SimScore& s : sims) {
+    if (!std::isfinite(s.mean) || s.length >= length || !(s.mean > 0)) continue;
+    const double lx = std::log(static_cast<double>(s.length)), ly = std::log(s.mean);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
+    ratio = std::max(ratio, s.max / s.mean);
+    longest = std::max(longest, s.length);
   }
+  if (n == 0) {  // shorter gaps filled exactly (zero error): nothing to scale
+    const int l = *std::max_element(shorter.begin(), shorter.end());
+    sc.simulated = at_length(l, false, &mean, &max);
+    sc.mean_error = mean, sc.max_error = max, sc.length = l;
+    sc.extrapolated = true;
+    return sc;
+  }
+  double b = 1.0;
+  const double den = n * sxx - sx * sx;
+  if (n >= 2 && den > 1e-12) b = (n * sxy - sx * sy) / den;
   b = std::min(kMaxGrowth, std::max(kMinGrowth, b));
-  const int l = shorter.back();
-  int n = at_length(l, true, &mean, &max);
-  if (n == 0) n = at_length(l, false, &mean, &max);
-  const double factor = std::pow(static_cast<double>(length) / l, b);
-  sc.mean_error = mean * factor;
-  sc.max_error = max * factor;
+  const double level = (sy - b * sx) / n;
+  sc.mean_error = std::exp(level + b * std::log(static_cast<double>(length)));
+  sc.max_error = sc.mean_error * ratio;
   sc.simulated = n;
-  sc.length = l;
+  sc.length = longest;
   sc.extrapolated = true;
   return sc;
 }
