@@ -39,29 +39,11 @@ char detect_delimiter(const std::vector<std::string_view>& lines) {
   return ',';
 }
 
-// Spelling of missing cells the file uses most ("" or e.g. "NaN").
-class MissingSpelling {
- public:
-  void add(std::string_view cell) {
-    cell = text::trim(cell);
-    if (cell.empty()) {
-      ++empty_;
-    } else {
-      ++other_;
-      if (spelling_.empty()) spelling_ = std::string(cell);
-    }
-  }
-  std::string most_common() const { return other_ > empty_ ? spelling_ : std::string(); }
-
- private:
-  std::size_t empty_ = 0, other_ = 0;
-  std::string spelling_;
-};
-
 }  // namespace
 
 Result<Trial> read_csv(std::string_view bytes) {
-  if (text::only_whitespace(bytes)) return make_error("empty file");
+  const std::string empty = reader::empty_message(bytes);
+  if (!empty.empty()) return make_error(empty);
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   const char delimiter = detect_delimiter(lines);
@@ -128,7 +110,7 @@ Result<Trial> read_csv(std::string_view bytes) {
   if (layout.time_column >= 0) trial.times.resize(frames);
   source.rows.reserve(frames);
   text::DecimalStats stats;
-  MissingSpelling missing;
+  reader::MissingSpelling missing;
   for (std::size_t r = 0; r < frames; ++r) {
     const std::size_t i = layout.data_begin + r;
     text::split_cells(lines[i], delimiter, cells);
@@ -156,7 +138,8 @@ Result<Trial> read_csv(std::string_view bytes) {
                                 : static_cast<std::size_t>(layout.coord_columns[k]);
       if (c >= cells.size()) break;  // a short row: the rest stays missing
       const CellKind kind = text::parse_cell(cells[c], &row[k]);
-      if (kind == CellKind::Invalid) return make_error(text::cell_error(i + 1, c + 1, cells[c]));
+      if (kind == CellKind::Invalid)
+        return make_error(text::coordinate_error(i + 1, c + 1, cells[c]));
       if (kind == CellKind::Number) {
         stats.add(cells[c]);
       } else {
@@ -210,7 +193,7 @@ Result<Trial> read_csv(std::string_view bytes) {
   source.exponent_notation = stats.exponent();
   source.exponent_char = stats.exponent_char();
   source.missing_text = missing.most_common();
-  normalize_missing(trial);
+  reader::finish_missing(trial);
   return trial;
 }
 

@@ -10,9 +10,18 @@
 
 namespace gapless {
 
+// How to read what a file leaves ambiguous.
+struct ReadOptions {
+  // TRC: a marker at exactly 0, 0, 0 is missing rather than a position. Off
+  // by default: synthetic TRCs legitimately put markers at the origin. Either
+  // way the reader warns per marker, naming the frames. (C3D and Qualisys
+  // always read zeros as missing: their exporters write gaps that way.)
+  bool zeros_missing = false;
+};
+
 // Detects the format from the content and parses it. Errors name the line
 // (and column where it helps) and the problem.
-Result<Trial> read_trial(std::string_view bytes);
+Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options = {});
 
 // Writes the trial in the format it was read from (trial.source.format),
 // keeping the source's header, order, frame/time columns and number text for
@@ -20,7 +29,7 @@ Result<Trial> read_trial(std::string_view bytes);
 Result<std::string> write_trial(const Trial& trial);
 
 // Format-specific entry points (used by read_trial / write_trial).
-Result<Trial> read_trc(std::string_view text);
+Result<Trial> read_trc(std::string_view text, const ReadOptions& options = {});
 Result<std::string> write_trc(const Trial& trial);
 Result<Trial> read_csv(std::string_view text);
 Result<std::string> write_csv(const Trial& trial);

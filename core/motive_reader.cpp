@@ -54,7 +54,8 @@ struct HeaderRows {
 }  // namespace
 
 Result<Trial> read_motive(std::string_view bytes) {
-  if (text::only_whitespace(bytes)) return make_error("empty file");
+  const std::string empty = reader::empty_message(bytes);
+  if (!empty.empty()) return make_error(empty);
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   std::string_view first = lines[0];
@@ -153,7 +154,7 @@ Result<Trial> read_motive(std::string_view bytes) {
     return make_error(
         text::cell_error(rows.axis, c + 1, axis,
                          "is not the X of an X, Y, Z position triplet of one marker ('" +
-                             std::string(cell_at(names, c).substr(0, 40)) + "')"));
+                             text::quote(cell_at(names, c)) + "')"));
   }
   if (marker_names.empty())
     return make_error("line " + std::to_string(rows.type) +
@@ -201,7 +202,8 @@ Result<Trial> read_motive(std::string_view bytes) {
       const std::size_t c = static_cast<std::size_t>(coord_columns[k]);
       const std::string_view cell = c < cells.size() ? cells[c] : std::string_view();
       const CellKind kind = text::parse_cell(cell, &row[k]);
-      if (kind == CellKind::Invalid) return make_error(text::cell_error(line + 1, c + 1, cell));
+      if (kind == CellKind::Invalid)
+        return make_error(text::coordinate_error(line + 1, c + 1, cell));
       if (kind == CellKind::Number) stats.add(cell);
     }
     source.rows.emplace_back(lines[line]);
@@ -209,7 +211,7 @@ Result<Trial> read_motive(std::string_view bytes) {
 
   if (claimed_frames != -1 && claimed_frames != static_cast<double>(frames))
     trial.warnings.push_back("line 1, column " + std::to_string(total_column) +
-                             ": Total Exported Frames says '" + std::string(total.substr(0, 40)) +
+                             ": Total Exported Frames says '" + text::quote(total) +
                              "' but the file has " + std::to_string(frames) +
                              " data rows; using the rows");
   for (std::size_t k = data_end; k < lines.size(); ++k) {
@@ -229,7 +231,7 @@ Result<Trial> read_motive(std::string_view bytes) {
   source.exponent_notation = stats.exponent();
   source.exponent_char = stats.exponent_char();
   source.missing_text.clear();  // Motive writes occlusion as blank cells
-  normalize_missing(trial);
+  reader::finish_missing(trial);
   return trial;
 }
 

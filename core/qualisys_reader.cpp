@@ -108,7 +108,7 @@ Result<Columns> column_header(const std::vector<std::string_view>& cells, std::s
     return make_error("line " + std::to_string(line + 1) +
                       ": expected the column header 'Frame, Time, NAME X, NAME Y, NAME Z, ...' "
                       "or a data row, found '" +
-                      std::string(text::trim(cells[0]).substr(0, 40)) + "'");
+                      text::quote(text::trim(cells[0])) + "'");
   return columns;
 }
 
@@ -121,7 +121,8 @@ struct MissingSpelling {
 }  // namespace
 
 Result<Trial> read_qualisys(std::string_view bytes) {
-  if (text::only_whitespace(bytes)) return make_error("empty file");
+  const std::string empty = reader::empty_message(bytes);
+  if (!empty.empty()) return make_error(empty);
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   std::vector<std::string_view> cells;
@@ -231,7 +232,7 @@ Result<Trial> read_qualisys(std::string_view bytes) {
     if (names.empty() && claimed_markers > 0) {
       if (claimed_markers * 3 > static_cast<double>(lines[data_begin].size()) + 1)
         return make_error("line " + std::to_string(data_begin + 1) + ": NO_OF_MARKERS says '" +
-                          std::string(num_markers.substr(0, 40)) +
+                          text::quote(num_markers) +
                           "' but the row is far too short for that many X, Y, Z triplets");
       names.resize(static_cast<std::size_t>(claimed_markers));
     }
@@ -257,7 +258,7 @@ Result<Trial> read_qualisys(std::string_view bytes) {
   const std::size_t markers = names.size();
   if (claimed_markers >= 0 && claimed_markers != static_cast<double>(markers))
     trial.warnings.push_back("line " + std::to_string(header.find("NO_OF_MARKERS") + 1) +
-                             ": NO_OF_MARKERS says '" + std::string(num_markers.substr(0, 40)) +
+                             ": NO_OF_MARKERS says '" + text::quote(num_markers) +
                              "' but the file has " + std::to_string(markers) + " markers");
   const std::size_t width =
       columns.coord_columns.empty() ? columns.first + markers * 3 : columns.width;
@@ -318,7 +319,8 @@ Result<Trial> read_qualisys(std::string_view bytes) {
         const std::size_t c = column_of(3 * m + static_cast<std::size_t>(a));
         const std::string_view cell = c < cells.size() ? cells[c] : std::string_view();
         const CellKind kind = text::parse_cell(cell, &row[3 * m + a]);
-        if (kind == CellKind::Invalid) return make_error(text::cell_error(line + 1, c + 1, cell));
+        if (kind == CellKind::Invalid)
+          return make_error(text::coordinate_error(line + 1, c + 1, cell));
         if (kind == CellKind::Number) {
           stats.add(cell);
           zeros += row[3 * m + a] == 0.0 ? 1 : 0;
@@ -340,7 +342,7 @@ Result<Trial> read_qualisys(std::string_view bytes) {
   if (key_line != std::string_view::npos && (!text::parse_number(num_frames, &claimed_frames) ||
                                              claimed_frames != static_cast<double>(frames)))
     trial.warnings.push_back("line " + std::to_string(key_line + 1) + ": NO_OF_FRAMES says '" +
-                             std::string(num_frames.substr(0, 40)) + "' but the file has " +
+                             text::quote(num_frames) + "' but the file has " +
                              std::to_string(frames) + " data rows; using the rows");
   for (std::size_t k = data_end; k < lines.size(); ++k) {
     if (text::is_blank(lines[k], '\t')) continue;
@@ -366,7 +368,7 @@ Result<Trial> read_qualisys(std::string_view bytes) {
   } else {
     source.missing_text.clear();
   }
-  normalize_missing(trial);
+  reader::finish_missing(trial);
   return trial;
 }
 

@@ -17,8 +17,25 @@ namespace {
 
 using text::CellKind;
 
+// The header's keys line and values line. OpenSim reads them by name with
+// empty fields skipped, and some of its own example files put two tabs
+// between values (or keys): when both lines hold the same number of
+// non-empty fields, those are paired in order. Otherwise they pair by
+// position, so an empty value under its key (no Units) stays empty.
 struct HeaderValues {
   std::vector<std::string_view> keys, values;
+  void pair_non_empty() {
+    auto non_empty = [](const std::vector<std::string_view>& cells) {
+      std::vector<std::string_view> out;
+      for (std::string_view c : cells)
+        if (!text::trim(c).empty()) out.push_back(c);
+      return out;
+    };
+    std::vector<std::string_view> k = non_empty(keys), v = non_empty(values);
+    if (k.size() != v.size()) return;
+    keys = std::move(k);
+    values = std::move(v);
+  }
   // The value under `key` (trimmed), or empty when absent.
   std::string_view get(std::string_view key) const {
     for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i)
@@ -38,13 +55,13 @@ double read_rate(const HeaderValues& header, std::vector<std::string>& warnings)
   if (text::parse_number(data_rate, &rate) && rate > 0) return rate;
   const std::string_view camera_rate = header.get("CameraRate");
   if (text::parse_number(camera_rate, &rate) && rate > 0) {
-    warnings.push_back("line 3: DataRate '" + std::string(data_rate) +
+    warnings.push_back("line 3: DataRate '" + text::quote(data_rate) +
                        "' is not a valid rate; using " + "CameraRate " + std::string(camera_rate) +
                        " Hz");
     return rate;
   }
   warnings.push_back("line 3: no valid DataRate or CameraRate (DataRate '" +
-                     std::string(data_rate) + "', CameraRate '" + std::string(camera_rate) +
+                     text::quote(data_rate) + "', CameraRate '" + text::quote(camera_rate) +
                      "'); rate unknown (0)");
   return 0;
 }
@@ -101,8 +118,9 @@ std::vector<std::string> marker_names(const std::vector<std::string_view>& cells
 
 }  // namespace
 
-Result<Trial> read_trc(std::string_view bytes) {
-  if (text::only_whitespace(bytes)) return make_error("empty file");
+Result<Trial> read_trc(std::string_view bytes, const ReadOptions& options) {
+  const std::string empty = reader::empty_message(bytes);
+  if (!empty.empty()) return make_error(empty);
   const text::Lines split = text::split_lines(bytes);
   const std::vector<std::string_view>& lines = split.lines;
   std::string_view first = lines[0];
@@ -129,6 +147,7 @@ Result<Trial> read_trc(std::string_view bytes) {
   HeaderValues header;
   text::split_cells(lines[1], delimiter, header.keys);
   text::split_cells(lines[2], delimiter, header.values);
+  header.pair_non_empty();
   if (!header.has("DataRate") && !header.has("CameraRate") && !header.has("NumFrames"))
     return make_error(
         "line 2: expected the header keys (DataRate, CameraRate, NumFrames, "
@@ -144,7 +163,7 @@ Result<Trial> read_trc(std::string_view bytes) {
   text::split_cells(lines[3], delimiter, cells);
   if (!text::iequals(text::trim(cells[0]), "Frame#"))
     return make_error("line 4: expected the marker-name row starting with 'Frame#', found '" +
-                      std::string(text::trim(cells[0]).substr(0, 40)) + "'");
+                      text::quote(text::trim(cells[0])) + "'");
   std::vector<std::string> names = marker_names(cells, trial.warnings);
 
   // After the names: an optional X1/Y1/Z1 row, then blank separator lines.
@@ -203,6 +222,7 @@ Result<Trial> read_trc(std::string_view bytes) {
   trial.times.resize(frames);
   source.rows.reserve(frames);
   text::DecimalStats stats;
+  reader::MissingSpelling missing;
   for (std::size_t r = 0; r < frames; ++r) {
     const std::size_t i = row_lines[r];
     text::split_cells(lines[i], delimiter, cells);
@@ -218,8 +238,13 @@ Result<Trial> read_trc(std::string_view bytes) {
     const std::size_t n = std::min(cells.size(), 2 + markers * 3);
     for (std::size_t c = 2; c < n; ++c) {
       const CellKind kind = text::parse_cell(cells[c], &row[c - 2]);
-      if (kind == CellKind::Invalid) return make_error(text::cell_error(i + 1, c + 1, cells[c]));
-      if (kind == CellKind::Number) stats.add(cells[c]);
+      if (kind == CellKind::Invalid)
+        return make_error(text::coordinate_error(i + 1, c + 1, cells[c]));
+      if (kind == CellKind::Number) {
+        stats.add(cells[c]);
+      } else {
+        missing.add(cells[c]);
+      }
     }
     source.rows.emplace_back(lines[i]);
   }
@@ -229,12 +254,12 @@ Result<Trial> read_trc(std::string_view bytes) {
   double claimed = 0;
   const std::string_view num_frames = header.get("NumFrames");
   if (!text::parse_number(num_frames, &claimed) || claimed != static_cast<double>(frames))
-    trial.warnings.push_back("line 3: NumFrames says '" + std::string(num_frames) +
+    trial.warnings.push_back("line 3: NumFrames says '" + text::quote(num_frames) +
                              "' but the file has " + std::to_string(frames) +
                              " data rows; using the rows");
   const std::string_view num_markers = header.get("NumMarkers");
   if (!text::parse_number(num_markers, &claimed) || claimed != static_cast<double>(markers))
-    trial.warnings.push_back("line 3: NumMarkers says '" + std::string(num_markers) +
+    trial.warnings.push_back("line 3: NumMarkers says '" + text::quote(num_markers) +
                              "' but the file has " + std::to_string(markers) + " markers");
   for (std::size_t i = 0; i < data_begin; ++i) source.header_lines.emplace_back(lines[i]);
   for (std::size_t i = data_end; i < lines.size(); ++i) source.trailer_lines.emplace_back(lines[i]);
@@ -245,8 +270,9 @@ Result<Trial> read_trc(std::string_view bytes) {
   source.decimals = stats.decimals();
   source.exponent_notation = stats.exponent();
   source.exponent_char = stats.exponent_char();
-  source.missing_text.clear();
-  normalize_missing(trial);
+  source.missing_text = missing.most_common();
+  reader::zero_triplets(trial, options.zeros_missing);
+  reader::finish_missing(trial);
   return trial;
 }
 

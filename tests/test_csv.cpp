@@ -97,9 +97,7 @@ TEST(CsvRead, HeaderlessWidthThatIsNotTripletsIsRefused) {
   const std::string e = error_of(
       "1,-84.8,235.2,956.3,NaN,NaN,NaN,-24.6\n2,-84.7,235.3,956.4,158.0,249.7,959.6,-24.5\n"
       "3,-84.6,235.4,956.5,158.1,249.8,959.7,-24.4\n");
-  EXPECT_NE(e.find("line 1: 8 coordinate columns is not a multiple of 3"),
-            std::string::npos)
-      << e;
+  EXPECT_NE(e.find("line 1: 8 coordinate columns is not a multiple of 3"), std::string::npos) << e;
   EXPECT_NE(error_of("1.5,2,3,4\n1,2,3,4\n").find("4 coordinate columns is not a multiple of 3"),
             std::string::npos);
 }
@@ -251,7 +249,7 @@ TEST(CsvRead, ViconDerivativeColumnsInOtherShapes) {
 }
 
 TEST(CsvErrors, MessagesNameLineColumnAndProblem) {
-  EXPECT_EQ(error_of(""), "empty file");
+  EXPECT_EQ(error_of(""), "empty file (0 bytes)");
   EXPECT_EQ(error_of("1,2,3\n4,5,abc\n"), "line 2, column 3: 'abc' is not a number");
   EXPECT_EQ(error_of("Frame,A_X,A_Y,A_Z\n1,1,2,3\n2,1,2,3,4\n"),
             "line 3: 5 columns but the header describes 4 (more coordinates than named markers)");

@@ -73,8 +73,8 @@ std::vector<Case> corpus() {
   const std::string big_claim = "1000000000";
   return {
       // Whole-file problems (any reader).
-      {"empty", "", true, {"empty file"}},
-      {"whitespace only", " \n\t\r\n  ", true, {"empty file"}},
+      {"empty", "", true, {"empty file (0 bytes)"}},
+      {"whitespace only", " \n\t\r\n  ", true, {"the file holds only whitespace"}},
       {"a MATLAB .mat file",
        std::string("MATLAB 5.0 MAT-file, Platform: GLNXA64\0\0\0\x01", 42),
        true,

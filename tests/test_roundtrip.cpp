@@ -1,6 +1,6 @@
 // Every TRC and CSV recording in ../shared/data: the counts its README states,
 // read -> write -> read identity, and that writing an unfilled file changes
-// no value (and, where the input was already normalized, no byte).
+// no byte.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -46,20 +46,6 @@ const std::map<std::string, Expected>& expected() {
       {"opensim-core/std_walking2_markers.trc", {44, 126, 250, "mm", 2809}},
       {"pyomeca/markers.csv", {51, 580, 100, "mm", 305}},
       {"pyomeca/markers.trc", {51, 93, 100, "mm", 0}},
-  };
-  return table;
-}
-
-// Files whose write-back differs from the input bytes, and why. Every other
-// file must come back byte for byte.
-const std::map<std::string, const char*>& byte_differences() {
-  static const std::map<std::string, const char*> table = {
-      {"btk/Knee.trc", "missing cells written as a single space become empty"},
-      {"opensim-core/dataWithBlanksForMissingMarkers.trc", "missing ' ' cells become empty"},
-      {"opensim-core/dataWithNaNsOfDifferentCases.trc", "NaN/nan/NAN cells become empty"},
-      {"opensim-core/dataWithNaNsWithSpaces.trc", "'       NaN' cells become empty"},
-      {"opensim-core/exampleFormat.trc", "Nan/nan/NAN cells become empty"},
-      {"opensim-core/std_walking2_markers.trc", "NaN cells become empty"},
   };
   return table;
 }
@@ -145,8 +131,7 @@ TEST(RoundTrip, ReadWriteReadIsIdenticalAndUnfilledWriteKeepsEveryValue) {
     // Writing again changes nothing: the output is already normalized.
     EXPECT_EQ(write_trial(*second).value(), *written);
 
-    // Cell by cell against the input: every cell keeps its text, except
-    // missing cells, which may only change to another missing spelling.
+    // Cell by cell against the input, so a failure names the cell.
     const char d = first->source.delimiter;
     ASSERT_EQ(first->source.rows.size(), second->source.rows.size());
     std::size_t changed_cells = 0;
@@ -162,21 +147,13 @@ TEST(RoundTrip, ReadWriteReadIsIdenticalAndUnfilledWriteKeepsEveryValue) {
         const std::string x = c < a.size() ? a[c] : "", y = c < b.size() ? b[c] : "";
         if (x == y) continue;
         ++changed_cells;
-        // The output cell must be missing; the model already agreed (above).
-        const std::size_t m = (c - first->source.first_coord_column) / 3;
-        ASSERT_GE(c, static_cast<std::size_t>(first->source.first_coord_column));
-        ASSERT_TRUE(first->missing(r, m))
-            << "row " << r << " cell " << c << ": " << x << " -> " << y;
+        ADD_FAILURE() << "row " << r << " cell " << c << ": '" << x << "' -> '" << y << "'";
       }
     }
-    const bool bytes_equal = *written == bytes;
-    const auto why = byte_differences().find(file);
-    if (why == byte_differences().end()) {
-      EXPECT_TRUE(bytes_equal) << "expected a byte-identical write-back";
-    } else {
-      EXPECT_FALSE(bytes_equal) << "listed as differing (" << why->second << ") but is identical";
-      EXPECT_GT(changed_cells, 0u);
-    }
+    // Every unfilled cell keeps its text, missing ones included ("NaN",
+    // "       NaN", " "): the write-back is the input, byte for byte.
+    EXPECT_EQ(changed_cells, 0u);
+    EXPECT_TRUE(*written == bytes) << "expected a byte-identical write-back";
   }
 }
 

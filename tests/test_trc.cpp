@@ -241,8 +241,8 @@ TEST(TrcRead, DuplicateNamesAreDisambiguatedWithWarning) {
 }
 
 TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
-  EXPECT_EQ(error_of(""), "empty file");
-  EXPECT_EQ(error_of("  \n\n"), "empty file");
+  EXPECT_EQ(error_of(""), "empty file (0 bytes)");
+  EXPECT_EQ(error_of("  \n\n"), "the file holds only whitespace");
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\tabc\t5\t6\n")),
             "line 8, column 6: 'abc' is not a number");
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t6\nx\t0.01\t1\t2\t3\t4\t5\t6\n")),
@@ -260,7 +260,8 @@ TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
   EXPECT_NE(error_of("PathFileType\t4\nfoo\nbar\nFrame#\tTime\n").find("line 2: expected the"),
             std::string::npos);
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\tinf\n")),
-            "line 7, column 8: 'inf' is not a number");
+            "line 7, column 8: 'inf' is infinite; a marker coordinate must be a finite number or a "
+            "missing value");
 }
 
 TEST(TrcErrors, RaggedMemoryBombIsRefused) {
@@ -284,7 +285,7 @@ TEST(TrcErrors, BinaryAndC3d) {
             "not a text file: byte 13 is 0x00 (expected a TRC, C3D, CSV or TSV file)");
 }
 
-TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingEmpty) {
+TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingKeepsText) {
   const std::string text = two_markers(
       "1\t0.000\t1.50000\t2.00000\t3.00000\t4.25000\t5.00000\t6.00000\n"
       "2\t0.010\t  1.10000\t\t\t4.00000\t5.00000\t6.00000\n"
@@ -296,12 +297,13 @@ TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingEmpty) {
   t.at(1, 0, 2) = -3.5;
   const std::string out = write_ok(t);
   // Unchanged cells keep their text (padding and trailing zeros included); the
-  // filled marker uses the file's 5 decimals; NaN becomes an empty field.
+  // fill uses the file's 5 decimals but writes only the coordinates the
+  // partial triplet lacked: its measured X keeps its text. NaN stays NaN.
   EXPECT_NE(out.find("\n1\t0.000\t1.50000\t2.00000\t3.00000\t4.25000\t5.00000\t6.00000\n"),
             std::string::npos);
-  EXPECT_NE(out.find("\n2\t0.010\t1.12346\t2.00000\t-3.50000\t4.00000\t5.00000\t6.00000\n"),
+  EXPECT_NE(out.find("\n2\t0.010\t  1.10000\t2.00000\t-3.50000\t4.00000\t5.00000\t6.00000\n"),
             std::string::npos);
-  EXPECT_NE(out.find("\n3\t0.020\t1.00000\t2.00000\t3.00000\t\t\t\n"), std::string::npos);
+  EXPECT_NE(out.find("\n3\t0.020\t1.00000\t2.00000\t3.00000\tNaN\tNaN\tNaN\n"), std::string::npos);
   // Un-filling again gives the partially missing row of the input back as it
   // was: its one measured coordinate is not the fill's to delete.
   t.at(1, 0, 0) = t.at(1, 0, 1) = t.at(1, 0, 2) = std::nan("");
@@ -309,11 +311,11 @@ TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingEmpty) {
 }
 
 TEST(TrcWrite, FilledValuesGetAtLeastMicrometrePrecision) {
-  Trial mm = read_ok(two_markers("1\t0\t1.5\t2\t3\t4\t5\t\n"));
+  Trial mm = read_ok(two_markers("1\t0\t1.5\t2\t3\t\t5\t\n"));
   mm.at(0, 1, 0) = 4.123456;
-  mm.at(0, 1, 1) = 5;
+  mm.at(0, 1, 1) = 5.25;
   mm.at(0, 1, 2) = 6;
-  // y keeps its original "5": the filled value is bit-identical to it.
+  // y keeps its original "5": it was measured (the triplet is partial).
   EXPECT_NE(write_ok(mm).find("\t1.5\t2\t3\t4.123\t5\t6.000\n"), std::string::npos);
   Trial m = read_ok(two_markers("1\t0\t0.1\t0.2\t0.3\t\t\t\n", "100\t100\t1\t2\tm\t100\t1\t1\n"));
   m.at(0, 1, 0) = 0.123456789;
