@@ -32,7 +32,7 @@ constexpr int kOk = 0, kBadInput = 1, kUsage = 2, kUnfilled = 3;
 
 const char* kUsageText =
     "usage:\n"
-    "  gapless info FILE [--json]\n"
+    "  gapless info FILE [--json] [--zeros-missing]\n"
     "  gapless fill FILE -o OUT [fill options] [--report REPORT.json]\n"
     "  gapless fill FILE... -o OUTDIR [fill options] [--report REPORTDIR]\n"
     "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
@@ -49,7 +49,8 @@ const char* kUsageText =
     "  --pcs N                              (pca2013: PCs kept; default 40)\n"
     "  --basis reference|invariant          (pca change of basis; default reference)\n"
     "  --signs maxabs|aligned               (PC sign convention; default maxabs)\n"
-    "  --max-expected-error MM              (auto leaves gaps expected worse; default 25)\n";
+    "  --max-expected-error MM              (auto leaves gaps expected worse; default 25)\n"
+    "  --zeros-missing                      (TRC: a marker at exactly 0,0,0 is a gap)\n";
 
 struct UsageError {
   std::string message;
@@ -77,6 +78,9 @@ double parse_number(const std::string& flag, const std::string& text) {
   return v;
 }
 
+// How inputs are read (--zeros-missing); set once from the command line.
+ReadOptions g_read_options;
+
 // Command line: positional arguments and --flag value pairs.
 struct Args {
   std::vector<std::string> positional;
@@ -88,8 +92,9 @@ struct Args {
   }
 };
 
-Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
+Args parse_args(int argc, char** argv, std::vector<std::string> switches,
                 const std::vector<std::string>& valued) {
+  switches.push_back("--zeros-missing");  // every command reads files
   Args a;
   for (int i = 2; i < argc; ++i) {
     std::string s = argv[i];
@@ -99,6 +104,7 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
       for (auto& w : valued) is_valued |= w == s;
       if (is_switch) {
         a.flags[s] = "1";
+        if (s == "--zeros-missing") g_read_options.zeros_missing = true;
       } else if (is_valued) {
         if (i + 1 >= argc) throw UsageError{s + " needs a value"};
         a.flags[s] = argv[++i];
@@ -194,7 +200,7 @@ bool read_input(const std::string& path, Trial* trial, int* code) {
     *code = fail(kBadInput, error);
     return false;
   }
-  Result<Trial> r = read_trial(bytes);
+  Result<Trial> r = read_trial(bytes, g_read_options);
   if (!r) {
     *code = fail(kBadInput, path + ": " + r.error());
     return false;

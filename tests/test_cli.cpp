@@ -124,6 +124,27 @@ TEST_F(Cli, SeveralFilesGoToAFolderWithASummary) {
   EXPECT_TRUE(read_trial(testing::read_file(tmp_ + "/out2/in.trc")).ok());
 }
 
+TEST_F(Cli, ZerosInATrcAreWarnedAboutAndReadAsGapsWithZerosMissing) {
+  Trial t = testing::synthetic_trial(200, 6, 8);
+  for (int f = 50; f < 80; ++f)
+    for (int a = 0; a < 3; ++a) t.at(f, 1, a) = 0.0;
+  t.source.format = Format::Trc;
+  const std::string in = write("zeros.trc", *write_trc(t));
+  CliRun r = run_cli("info " + in + " --json");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("M2 is exactly 0, 0, 0 in frames 51-80"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"gaps\":[]"), std::string::npos) << r.out;
+  r = run_cli("info " + in + " --json --zeros-missing");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("{\"marker\":\"M2\",\"start\":50,\"end\":79}"), std::string::npos) << r.out;
+  const std::string out = tmp_ + "/filled.trc";
+  r = run_cli("fill " + in + " -o " + out + " --zeros-missing");
+  EXPECT_EQ(r.code, 0) << r.out;
+  Result<Trial> back = read_trial(testing::read_file(out));
+  ASSERT_TRUE(back.ok());
+  for (int f = 50; f < 80; ++f) EXPECT_NE(back->at(f, 1, 0), 0.0) << "frame " << f << " is filled";
+}
+
 TEST_F(Cli, EvaluateRunsThePapersProtocol) {
   GAPLESS_REQUIRE_DATA(dir);
   const std::string trial = dir + "/federolf2013/OneLegBalancing_18seconds_noGaps.trc";
