@@ -330,7 +330,11 @@ describe('dist/ served from a sub-path', () => {
         const gapRows = await b.page.$$eval('[data-testid=gap-table] tbody tr', (trs) =>
           trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
         );
-        expect(gapRows).toEqual([[BALANCE_MARKER, '2151', '4300', '2150', '8.9583', 'pca', 'filled', '—']]);
+        // (the ninth cell holds the gap's warnings, if any)
+        expect(gapRows.map((r) => r.slice(0, 8))).toEqual([
+          [BALANCE_MARKER, '2151', '4300', '2150', '8.9583', 'pca', 'filled', '—'],
+        ]);
+        expect(gapRows[0].length).toBe(9);
         results.balanceBrowserRuns = runs;
         const maxLong = Math.max(0, ...runs.flatMap((r) => r.longTasksDuringFill.map((t) => t.duration)));
         results.balanceMaxLongTaskMsDuringFill = maxLong;

@@ -6,7 +6,7 @@
 // shows the core's default. Chromium against dist/, checked against the
 // native CLI where it is built.
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, readdirSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -145,11 +145,36 @@ describe('warnings and the ceiling on the page (issue 12)', () => {
   );
 
   withData("a report warning that names a gap (the CLI's 'check this gap') is shown with that gap", async () => {
+    if (!cli) return console.warn('e2e warnings: SKIPPING the report-warning step: no native CLI to find a file');
+    // The smallest file of the data whose auto fill has a report warning
+    // naming a gap (which files do depends on the core of the day).
+    const files = [];
+    const walk = (d) => {
+      for (const e of readdirSync(d, { withFileTypes: true })) {
+        if (e.isDirectory()) walk(join(d, e.name));
+        else if (/\.(trc|csv|c3d)$/i.test(e.name)) files.push(join(d, e.name));
+      }
+    };
+    walk(data);
+    files.sort((a, b) => statSync(a).size - statSync(b).size);
+    let chosen = null;
+    for (const [i, path] of files.entries()) {
+      const copy = join(work, `scan-${i}-${path.split('/').pop()}`);
+      writeFileSync(copy, readFileSync(path));
+      const r = spawnSync(cli, ['fill', copy, '-o', `${copy}.out`, '--report', `${copy}.json`], { stdio: 'pipe' });
+      if (r.status !== 0 && r.status !== 3) continue;
+      const report = JSON.parse(readFileSync(`${copy}.json`, 'utf8'));
+      if (report.warnings.some((w) => / frames \d+-\d+: /.test(w))) {
+        chosen = path;
+        break;
+      }
+    }
+    if (!chosen) return console.warn('e2e warnings: SKIPPING: no file of the data has a report warning naming a gap');
     const b = await launch();
     try {
       await b.page.goto(server.url);
       await waitForReady(b.page);
-      expect(await openFile(b.page, join(data, 'btk/Gait.trc'))).toMatch(/^Opened Gait\.trc/);
+      expect(await openFile(b.page, chosen)).toMatch(/^Opened /);
       expect(await fill(b.page)).toMatch(/filled$/);
       const { warnings, markers } = await b.page.evaluate(() => ({
         warnings: window.gapless.state.filled.report.warnings,

@@ -662,6 +662,9 @@ function renderGapTable(report, options) {
 }
 
 const isAccepted = (name, start) => state.accepted.some((a) => a.marker === name && a.start === start);
+// A gap auto wrote because the user accepted it over the limit (the core
+// says so in a warning).
+const acceptedOverLimit = (g) => !!g.filled && (g.gapWarnings || []).some((w) => /^accepted over the limit/.test(w));
 
 // Gaps auto held back over the limit, and those accepted since: a row each
 // with the held method, its expectation and the limit; Accept re-runs the
@@ -672,7 +675,7 @@ function renderHeld(report, options) {
   const limitMm = limitOf(options);
   const shown = rows
     .map((r, i) => ({ r, g: report.gaps[i] }))
-    .filter(({ r, g }) => (r.overLimit && !r.filled) || (r.filled && isAccepted(r.marker, g.start)));
+    .filter(({ r, g }) => (r.overLimit && !r.filled) || (acceptedOverLimit(g) && isAccepted(r.marker, g.start)));
   tbody.replaceChildren(
     ...shown.map(({ r, g }) => {
       const accepted = r.filled;
