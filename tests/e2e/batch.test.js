@@ -62,13 +62,10 @@ afterAll(async () => {
 
 const PCA_R2 = ['--method', 'pca', '--strategy', 'r2', '--no-validate'];
 
-// Inputs where the wasm build's pca R2 fill and the native CLI's differ
-// beyond 1e-9 (found by this test; the same with a fresh wasm build, so not a
-// stale module; a core parity issue, reported to the lead): Gait.trc up to
-// 2201 mm on a few samples, sprintbasket.c3d up to 0.51 m on 9760 of 286884.
-// Their fills must still sit in the same places (same shape, same missing
-// samples); their differences are recorded in the results, not hidden.
-const KNOWN_PARITY_GAPS = new Set(['btk/Gait.trc', 'kineticstoolkit/sprintbasket.c3d']);
+// Every input's fill equals the native CLI's: text within 1e-9, C3D byte for
+// byte. (Gait.trc and sprintbasket.c3d used to differ by up to 2.2 m, an
+// ill-conditioned PCA that amplified rounding; the core's rank-revealing cut
+// removed it, issue 12.) Both builds must come from the same core sources.
 
 // Records CSP violations and main-thread long tasks.
 const watch = () => {
@@ -288,7 +285,7 @@ describe('batch', () => {
         for (const n of ['Gait_2_filled.trc', 'markers_2_filled.trc', 'gait-raw_2_filled.csv', 'gait-raw_filled.csv'])
           expect(names).toContain(n);
 
-        const compared = { text: 0, binary: 0, maxDiff: 0, knownDivergent: {} };
+        const compared = { text: 0, binary: 0, maxDiff: 0 };
         for (const [i, e] of expected.entries()) {
           const report = JSON.parse(strFromU8(zip[e.report]));
           expect(report).toMatchObject({ tool: 'gapless', file: e.path.split('/').pop(), output: e.output });
@@ -306,23 +303,15 @@ describe('batch', () => {
           expect([0, 3], `${relative(data, e.path)}: ${r.stderr}`).toContain(r.status);
           const refBytes = readFileSync(ref);
           const name = relative(data, e.path);
-          const known = KNOWN_PARITY_GAPS.has(name);
           if (e.ext === 'c3d') {
-            const same = Buffer.from(out).equals(refBytes);
-            if (known) {
-              expect(out.length, name).toBe(refBytes.length);
-              compared.knownDivergent[name] = { bytesEqual: same };
-            } else expect(same, name).toBe(true);
+            expect(Buffer.from(out).equals(refBytes), name).toBe(true);
             compared.binary++;
           } else {
             const cmp = compareTables(numericRows(strFromU8(out)), numericRows(refBytes.toString('utf8')));
             expect(cmp.shapeMismatch, name).toBe(false);
             expect(cmp.nanMismatch, name).toBe(0);
-            if (known) compared.knownDivergent[name] = { maxDiff: cmp.maxDiff };
-            else {
-              expect(cmp.maxDiff, name).toBeLessThanOrEqual(1e-9);
-              compared.maxDiff = Math.max(compared.maxDiff, cmp.maxDiff);
-            }
+            expect(cmp.maxDiff, name).toBeLessThanOrEqual(1e-9);
+            compared.maxDiff = Math.max(compared.maxDiff, cmp.maxDiff);
             compared.text++;
           }
         }
@@ -377,6 +366,126 @@ describe('batch', () => {
         await b.close();
       }
     },
+  );
+});
+
+describe('auto: page = CLI on every file of the data (issue 12)', () => {
+  // Every TRC, CSV and C3D of the data folder (none is over 5 MB, so none is
+  // skipped), filled by auto in a batch (the page's workers, the page's
+  // default options) and by the native CLI: the same files (text within
+  // 1e-9, C3D byte for byte) and, gap by gap, the same method, status,
+  // expectation and warnings.
+  withData(
+    'every file: the same fill, method, expectation and warnings per gap as the CLI',
+    async () => {
+      if (!cli) return console.warn('e2e batch: SKIPPING auto parity: no native CLI');
+      const inputs = dataFiles(data);
+      const b = await launch();
+      try {
+        await b.page.goto(server.url);
+        await waitForReady(b.page);
+        expect(await b.page.inputValue('[data-testid=method-select]')).toBe('auto');
+        const before = await batchRequest(b.page);
+        await b.page.setInputFiles('[data-testid=file-input]', inputs);
+        const state = await waitForBatch(b.page, before, 560000);
+        expect(state).toMatchObject({ state: 'done', files: String(inputs.length), done: String(inputs.length) });
+        const page = await b.page.evaluate(() =>
+          window.gapless.batch.entries.map((e) => ({
+            path: e.path,
+            options: e.result && window.gapless.batch.options,
+            output: Array.from(e.result.outputBytes),
+            gaps: e.result.report.gaps.map((g) => ({
+              marker: e.trial.markers[g.marker],
+              start: g.start,
+              end: g.end,
+              method: g.method,
+              filled: g.filled,
+              reason: g.reason,
+              overLimit: g.overLimit,
+              heldMethod: g.heldMethod || null,
+              expectedMeanMm: Number.isFinite(g.expectedMeanMm) ? g.expectedMeanMm : null,
+              warnings: g.gapWarnings,
+            })),
+            warnings: e.result.report.warnings,
+          })),
+        );
+        expect(page.map((p) => p.path)).toEqual(inputs.map((p) => p.split('/').pop()));
+        const summary = { files: 0, gaps: 0, held: 0, warned: 0, maxDiff: 0 };
+        for (const [i, path] of inputs.entries()) {
+          const name = relative(data, path);
+          const p = page[i];
+          const ext = /\.c3d$/i.test(path)
+            ? isBinaryC3d(readFileSync(path))
+              ? 'c3d'
+              : 'csv'
+            : path.split('.').pop().toLowerCase();
+          const copy = join(work, `auto-${i}-${path.split('/').pop()}`);
+          writeFileSync(copy, readFileSync(path));
+          const ref = `${copy}.cli-out.${ext}`;
+          const reportPath = `${copy}.cli-report.json`;
+          const r = spawnSync(cli, ['fill', copy, '-o', ref, '--method', 'auto', '--report', reportPath], {
+            stdio: 'pipe',
+          });
+          expect([0, 3], `${name}: ${r.stderr}`).toContain(r.status);
+          const refBytes = readFileSync(ref);
+          const out = Uint8Array.from(p.output);
+          if (ext === 'c3d') expect(Buffer.from(out).equals(refBytes), name).toBe(true);
+          else {
+            const cmp = compareTables(numericRows(strFromU8(out)), numericRows(refBytes.toString('utf8')));
+            expect(cmp.shapeMismatch, name).toBe(false);
+            expect(cmp.nanMismatch, name).toBe(0);
+            expect(cmp.maxDiff, name).toBeLessThanOrEqual(1e-9);
+            summary.maxDiff = Math.max(summary.maxDiff, cmp.maxDiff);
+          }
+          const report = JSON.parse(readFileSync(reportPath, 'utf8'));
+          const cliGaps = report.gaps.map((g) => ({
+            marker: g.marker,
+            start: g.start,
+            end: g.end,
+            method: g.method,
+            status: g.status,
+            overLimit: !!g.over_limit,
+            heldMethod: g.held_method || null,
+            expectedMeanMm: g.expected_mean_mm,
+            warnings: g.warnings,
+          }));
+          const pageGaps = p.gaps.map((g) => ({
+            marker: g.marker,
+            start: g.start,
+            end: g.end,
+            method: g.method,
+            status: g.filled ? 'filled' : g.reason,
+            overLimit: g.overLimit,
+            heldMethod: g.heldMethod,
+            expectedMeanMm: g.expectedMeanMm,
+            warnings: g.warnings,
+          }));
+          expect(pageGaps.length, name).toBe(cliGaps.length);
+          for (const [k, g] of pageGaps.entries()) {
+            const c = cliGaps[k];
+            const where = `${name} gap ${k} (${c.marker} ${c.start}-${c.end})`;
+            expect({ ...g, expectedMeanMm: null }, where).toEqual({ ...c, expectedMeanMm: null });
+            // the CLI writes 10 significant digits
+            if (c.expectedMeanMm == null) expect(g.expectedMeanMm, where).toBe(null);
+            else
+              expect(Math.abs(g.expectedMeanMm - c.expectedMeanMm), where).toBeLessThanOrEqual(
+                1e-9 * Math.max(1, Math.abs(c.expectedMeanMm)),
+              );
+          }
+          expect(p.warnings, name).toEqual(report.warnings);
+          summary.files++;
+          summary.gaps += pageGaps.length;
+          summary.held += pageGaps.filter((g) => g.overLimit).length;
+          summary.warned += pageGaps.filter((g) => g.warnings.length).length;
+        }
+        expect(summary.files).toBe(inputs.length);
+        results.autoParity = { ...summary, batchTotalMs: Number(state.totalMs) };
+        expect(b.errors).toEqual([]);
+      } finally {
+        await b.close();
+      }
+    },
+    600000,
   );
 });
 

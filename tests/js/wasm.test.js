@@ -2,7 +2,7 @@
 // real recordings, errors as JS Errors, and the paper's balance trial filled
 // with the same values as the native CLI.
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, readdirSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -177,6 +177,70 @@ describe.each(BUILDS)('$name build', (build) => {
       expect(cmp.nanMismatch).toBe(0);
       expect(cmp.maxDiff).toBeLessThanOrEqual(1e-9);
     });
+
+    // Issue 12: page = CLI on every file of the data with auto (the release
+    // build, which the page runs; the e2e batch test checks the page itself).
+    (build.release ? withData : it.skip)(
+      'auto on every file of the data: the same file, methods and expectations as the native CLI',
+      () => {
+        if (!cli) return console.warn('wasm.test: SKIPPING auto vs CLI on every file: no native CLI');
+        const files = [];
+        const walk = (d) => {
+          for (const e of readdirSync(d, { withFileTypes: true })) {
+            if (e.isDirectory()) walk(join(d, e.name));
+            else if (/\.(trc|csv|c3d)$/i.test(e.name)) files.push(join(d, e.name));
+          }
+        };
+        walk(data);
+        files.sort();
+        expect(files.length).toBeGreaterThanOrEqual(20);
+        const dir = mkdtempSync(join(tmpdir(), 'gapless-auto-all-'));
+        const differ = [];
+        for (const [i, path] of files.entries()) {
+          const bytes = readFileSync(path);
+          const name = path.slice(data.length + 1);
+          const result = engine.fill(bytes, { method: 'auto' });
+          const input = join(dir, `${i}-${path.split('/').pop()}`);
+          writeFileSync(input, bytes);
+          const out = `${input}.out.${result.extension}`;
+          const report = `${input}.json`;
+          const r = spawnSync(cli, ['fill', input, '-o', out, '--method', 'auto', '--report', report], {
+            stdio: 'pipe',
+          });
+          expect([0, 3], `${name}: ${r.stderr}`).toContain(r.status);
+          const ref = readFileSync(out);
+          if (!Buffer.from(result.output).equals(ref)) {
+            const cmp =
+              result.extension === 'c3d'
+                ? { maxDiff: Infinity, nanMismatch: 0 }
+                : compareTables(numericRows(outputText(result)), numericRows(ref.toString('utf8')));
+            if (cmp.shapeMismatch || cmp.nanMismatch || !(cmp.maxDiff <= 1e-9)) differ.push([name, cmp]);
+          }
+          // gap by gap: the same method, status, expectation (the CLI writes 10 digits)
+          const cliGaps = JSON.parse(readFileSync(report, 'utf8')).gaps;
+          expect(result.report.gaps.length, name).toBe(cliGaps.length);
+          const gapsDiffer = result.report.gaps.filter((g, k) => {
+            const c = cliGaps[k];
+            const mean = Number.isFinite(g.expectedMeanMm) ? g.expectedMeanMm : null;
+            const sameMean =
+              mean === c.expected_mean_mm ||
+              (mean != null &&
+                c.expected_mean_mm != null &&
+                Math.abs(mean - c.expected_mean_mm) <= 1e-9 * Math.max(1, Math.abs(c.expected_mean_mm)));
+            return (
+              g.method !== c.method ||
+              (g.filled ? 'filled' : g.reason) !== c.status ||
+              g.overLimit !== c.over_limit ||
+              !sameMean
+            );
+          }).length;
+          if (gapsDiffer) differ.push([name, { gapsDiffer }]);
+        }
+        // every file, listed together when some differ
+        expect(differ).toEqual([]);
+      },
+      600000,
+    );
 
     withData('open once, fill many times: the same output as the one-call fill, the kept trial unchanged', () => {
       const text = readFileSync(join(data, CSV_TRIAL));
