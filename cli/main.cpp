@@ -387,22 +387,6 @@ struct FileSummary {
   std::string units, error;
 };
 
-const char* format_label(Format f) {
-  switch (f) {
-    case Format::Trc:
-      return "TRC";
-    case Format::Csv:
-      return "CSV";
-    case Format::C3d:
-      return "C3D";
-    case Format::Qualisys:
-      return "Qualisys TSV";
-    case Format::Motive:
-      return "Motive CSV";
-  }
-  return "?";
-}
-
 // The format to write `out` in. An output with the input's own extension, or
 // one no format is known by, keeps the input's format (extensions lie: a CSV
 // named .c3d is written back as the CSV it is); .trc, .c3d, .csv and .tsv
@@ -432,26 +416,9 @@ Format output_format(const std::string& in, const std::string& out, const Trial&
     lost = "; Motive's rigid-body and bone columns are not written";
   else if (source == Format::Qualisys)
     lost = "; only the markers' X, Y, Z are written (QTM's header keys and other columns are not)";
-  *note = "writing " + std::string(format_label(target)) + " as the name " + cli::base_name(out) +
-          " asks, converted from the input's " + format_label(source) + lost;
+  *note = "writing " + std::string(format_name(target)) + " as the name " + cli::base_name(out) +
+          " asks, converted from the input's " + format_name(source) + lost;
   return target;
-}
-
-Result<std::string> write_as(const Trial& t, Format f) {
-  if (f == t.source.format) return write_trial(t);
-  switch (f) {
-    case Format::Trc:
-      return write_trc(t);
-    case Format::Csv:
-      return write_csv(t);
-    case Format::C3d:
-      return write_c3d(t);
-    case Format::Qualisys:
-      return write_qualisys(t);
-    case Format::Motive:
-      return write_motive(t);
-  }
-  return make_error("unknown format");
 }
 
 // Reads, fills and writes one file; returns the exit code for it.
@@ -476,7 +443,7 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
   std::string note;
   const Format format = output_format(in, out, t, &note);
   if (!note.empty()) std::cerr << "gapless: warning: " << out << ": " << note << "\n";
-  Result<std::string> text = write_as(t, format);
+  Result<std::string> text = write_trial_as(t, format);
   if (!text) {
     sum->error = text.error();
     return fail(kBadInput, in + ": " + text.error());

@@ -139,7 +139,11 @@ Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options) {
 }
 
 Result<std::string> write_trial(const Trial& trial) {
-  switch (trial.source.format) {
+  return write_trial_as(trial, trial.source.format);
+}
+
+Result<std::string> write_trial_as(const Trial& trial, Format format) {
+  switch (format) {
     case Format::Trc:
       return write_trc(trial);
     case Format::Csv:
@@ -152,6 +156,22 @@ Result<std::string> write_trial(const Trial& trial) {
       return write_motive(trial);
   }
   return make_error("unknown format");
+}
+
+const char* format_name(Format format) {
+  switch (format) {
+    case Format::Trc:
+      return "TRC";
+    case Format::Csv:
+      return "CSV";
+    case Format::C3d:
+      return "C3D";
+    case Format::Qualisys:
+      return "Qualisys TSV";
+    case Format::Motive:
+      return "Motive CSV";
+  }
+  return "?";
 }
 
 const char* format_extension(Format format) {

@@ -28,6 +28,11 @@ Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options = {}
 // every sample that was not filled.
 Result<std::string> write_trial(const Trial& trial);
 
+// Writes the trial in `format`: its own format as write_trial does, another
+// one converted (a fresh file of that format holding the markers; measured
+// coordinates keep their text where the target is text).
+Result<std::string> write_trial_as(const Trial& trial, Format format);
+
 // Format-specific entry points (used by read_trial / write_trial).
 Result<Trial> read_trc(std::string_view text, const ReadOptions& options = {});
 Result<std::string> write_trc(const Trial& trial);
@@ -46,6 +51,9 @@ Result<std::string> write_motive(const Trial& trial);
 // of the original bytes, of any other trial a new Intel float C3D.
 Result<Trial> read_c3d(std::string_view bytes);
 Result<std::string> write_c3d(const Trial& trial);
+
+// The format's name for people ("TRC", "Qualisys TSV").
+const char* format_name(Format format);
 
 // File extension for the trial's source format ("trc", "csv", "c3d").
 const char* format_extension(Format format);
