@@ -25,6 +25,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // where they drift.
 constexpr double kSwitchMargin = 0.5;
 
+// Expectations are compared at float precision (7 digits): two candidates
+// whose estimates tie but for rounding (a one-frame gap that several methods
+// fill alike) must not be ordered by the rounding, or builds that round
+// differently (native and wasm) would choose differently.
+float key(double v) { return static_cast<float>(v); }
+
 // One candidate's fill of one gap.
 struct Candidate {
   Method method = Method::Pca;
@@ -79,13 +85,13 @@ void cross_check(std::vector<Candidate>& cs) {
     std::vector<double> bounds;
     for (size_t j = 0; j < cs.size(); ++j)
       if (j != i && cs[j].filled() && std::isfinite(base[j]) &&
-          (!std::isfinite(base[i]) || base[j] < base[i]))
+          (!std::isfinite(base[i]) || key(base[j]) < key(base[i])))
         bounds.push_back(mean_distance(c.xyz, cs[j].xyz) - base[j]);
     if (bounds.empty()) continue;
     std::sort(bounds.begin(), bounds.end());
     c.disagreement = std::max(0.0, bounds[(bounds.size() - 1) / 2]);
     if (!c.estimated()) continue;
-    if (c.disagreement > c.expected) {
+    if (key(c.disagreement) > key(c.expected)) {
       const double factor = c.expected > 0 ? c.disagreement / c.expected : 1.0;
       c.expected_max =
           c.expected > 0 ? c.expected_max * factor : std::max(c.expected_max, c.disagreement);
@@ -151,13 +157,13 @@ std::vector<const Candidate*> ranked(const std::vector<Candidate>& cs) {
   for (const Candidate& c : cs)
     if (c.filled() && c.estimated() && !c.off_body) good.push_back(&c);
   std::stable_sort(good.begin(), good.end(), [](const Candidate* a, const Candidate* b) {
-    return a->expected < b->expected;
+    return key(a->expected) < key(b->expected);
   });
   for (Method prior : {Method::Blend, Method::Pca}) {
     auto it = std::find_if(good.begin(), good.end(),
                            [&](const Candidate* c) { return c->method == prior; });
     if (it == good.end()) continue;
-    if (!(good.front()->expected < kSwitchMargin * (*it)->expected))
+    if (!(key(good.front()->expected) < key(kSwitchMargin * (*it)->expected)))
       std::rotate(good.begin(), it, it + 1);
     break;
   }
@@ -240,7 +246,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
         c.expected_max = c.score.max_error;
         if (m == Method::Linear || m == Method::Spline) {
           const double p = proxy_error(m, original, scratch, gap, opt, stats);
-          if (p > c.expected) {
+          if (key(p) > key(c.expected)) {
             c.expected_max *= c.expected > 0 ? p / c.expected : 1.0;
             c.expected_max = std::max(c.expected_max, p);
             c.expected = p;
@@ -326,11 +332,12 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     bool accepted = false;
     for (const auto& [name, start] : opt.accept)
       accepted |= name == trial.markers[gap.marker] && start == gap.start;
-    if (best.expected > limit && accepted) {
+    const bool over = key(best.expected) > key(limit);
+    if (over && accepted) {
       r.warnings.push_back("accepted over the limit: " + std::string(method_name(best.method)) +
                            " expects " + mm_text(best.expected, mm) + " mm > limit " +
                            mm_text(opt.max_expected_error_mm, 1.0) + " mm");
-    } else if (best.expected > limit) {
+    } else if (over) {
       r.filled = false;
       r.over_limit = true;
       r.method = Method::Auto;

@@ -30,6 +30,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A marker is reconstructed from at least this many other markers (three
 // markers fix a rigid segment).
 constexpr int kMinOtherMarkers = 3;
+// A column SD below this share of the job's largest is rounding (see run_job).
+constexpr double kConstantSd = 1e-9;
 // Eigenvalues below this share of the largest are rounding (see run_job).
 constexpr double kRankTolerance = 1e-10;
 // Frames in which every marker of a reconstruction is measured, at least.
@@ -216,26 +218,35 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
       }
     }
   };
-  VectorXd mean(d), scale(d);  // scale: weight / population SD (SD 0 -> 1)
+  VectorXd mean(d), scale(d);  // scale: weight / population SD (constant -> SD 1)
+  // A column whose SD is at rounding level next to the others' (a donor
+  // coordinate that is constant in a segment frame, up to rounding) is
+  // constant: dividing by its SD would blow rounding up to the data's scale,
+  // and builds that round differently would fill differently.
+  auto set_scale = [&](const VectorXd& sd) {
+    const double floor = sd.maxCoeff() * kConstantSd;
+    for (Index c = 0; c < d; ++c)
+      scale[c] = job.weight[c / 3] / (sd[c] > floor && sd[c] > 0 ? sd[c] : 1.0);
+  };
   MatrixXd cov;
   GramCache::Moments mo;
   if (cache && cache->moments(job.columns, &mo)) {
     // Shared per-pattern sums: the same covariance without a pass over frames.
     mean = mo.mean;
-    for (Index c = 0; c < d; ++c) {
-      const double sd = std::sqrt(std::max(0.0, mo.gram(c, c)) / static_cast<double>(n));
-      scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
-    }
+    VectorXd sd(d);
+    for (Index c = 0; c < d; ++c)
+      sd[c] = std::sqrt(std::max(0.0, mo.gram(c, c)) / static_cast<double>(n));
+    set_scale(sd);
     cov = scale.asDiagonal() * mo.gram * scale.asDiagonal();
   } else {
     MatrixXd N(n, d);
     fill_columns(N, job.train, centres(job.train));
     mean = N.colwise().mean();
     N.rowwise() -= mean.transpose();
-    for (Index c = 0; c < d; ++c) {
-      const double sd = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
-      scale[c] = job.weight[c / 3] / (sd > 0 ? sd : 1.0);
-    }
+    VectorXd sd(d);
+    for (Index c = 0; c < d; ++c)
+      sd[c] = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
+    set_scale(sd);
     N = N * scale.asDiagonal();
     cov = MatrixXd::Zero(d, d);
     cov.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());

@@ -21,7 +21,7 @@ void MissingSpelling::add(std::string_view cell) {
 
 std::string empty_message(std::string_view bytes) {
   if (bytes.empty()) return "empty file (0 bytes)";
-  if (text::only_whitespace(bytes)) return "the file holds only whitespace";
+  if (text::only_whitespace(bytes)) return "empty file: it holds only whitespace";
   return "";
 }
 

@@ -23,7 +23,7 @@ class MissingSpelling {
 };
 
 // "" when the file holds something; else the message for an empty one:
-// "empty file (0 bytes)" or "the file holds only whitespace".
+// "empty file (0 bytes)" or "empty file: it holds only whitespace".
 std::string empty_message(std::string_view bytes);
 
 // "" when frames x markers x 3 doubles are justified by an input of `bytes`

@@ -189,22 +189,31 @@ TEST(AutoTrust, TheLimitMustBePositive) {
 // and of sprintbasket.c3d by 0.37 m: the page and the CLI disagreed there.
 TEST(Conditioning, FillsDoNotAmplifyRounding) {
   GAPLESS_REQUIRE_DATA(dir);
-  for (const char* name : {"btk/Gait.trc", "kineticstoolkit/sprintbasket.c3d"}) {
+  // pca: the rank cut; local: constant segment-frame columns; auto: choices
+  // between candidates whose estimates tie but for rounding.
+  const std::pair<const char*, Method> cases[] = {
+      {"btk/Gait.trc", Method::Pca},
+      {"kineticstoolkit/sprintbasket.c3d", Method::Pca},
+      {"btk/Gait.trc", Method::Local},
+      {"btk/Gait.trc", Method::Auto},
+      {"kineticstoolkit/racing_full.c3d", Method::Auto}};
+  for (const auto& [name, method] : cases) {
     Result<Trial> t = read_trial(testing::read_file(dir + "/" + name));
     ASSERT_TRUE(t.ok()) << name << ": " << t.error();
     Trial a = *t, b = *t;
     for (double& v : b.xyz)
       if (!std::isnan(v)) v *= 1 + 1e-13;
     FillOptions o;
-    o.method = Method::Pca;
+    o.method = method;
     ASSERT_TRUE(fill(a, o).ok());
     ASSERT_TRUE(fill(b, o).ok());
     double worst = 0;
     for (size_t i = 0; i < a.xyz.size(); ++i) {
-      ASSERT_EQ(std::isnan(a.xyz[i]), std::isnan(b.xyz[i])) << name << " sample " << i;
+      ASSERT_EQ(std::isnan(a.xyz[i]), std::isnan(b.xyz[i]))
+          << name << " " << method_name(method) << " sample " << i;
       if (!std::isnan(a.xyz[i])) worst = std::max(worst, std::fabs(a.xyz[i] - b.xyz[i]));
     }
-    EXPECT_LT(worst * mm_per_unit(t->units), 1e-6) << name;
+    EXPECT_LT(worst * mm_per_unit(t->units), 1e-6) << name << " " << method_name(method);
   }
 }
 

@@ -332,7 +332,7 @@ TEST(WrongFiles, ImagesDocumentsAndOpenSimMotionFilesAreNamed) {
     EXPECT_EQ(e.rfind("byte 1: " + c.what, 0), 0u) << e;
   }
   EXPECT_EQ(error_of(""), "empty file (0 bytes)");
-  EXPECT_EQ(error_of(" \r\n\t\n"), "the file holds only whitespace");
+  EXPECT_EQ(error_of(" \r\n\t\n"), "empty file: it holds only whitespace");
 }
 
 TEST(WrongFiles, GarbageC3dParametersAreQuotedShortAndEscaped) {

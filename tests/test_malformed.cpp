@@ -74,7 +74,7 @@ std::vector<Case> corpus() {
   return {
       // Whole-file problems (any reader).
       {"empty", "", true, {"empty file (0 bytes)"}},
-      {"whitespace only", " \n\t\r\n  ", true, {"the file holds only whitespace"}},
+      {"whitespace only", " \n\t\r\n  ", true, {"empty file: it holds only whitespace"}},
       {"a MATLAB .mat file",
        std::string("MATLAB 5.0 MAT-file, Platform: GLNXA64\0\0\0\x01", 42),
        true,

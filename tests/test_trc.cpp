@@ -242,7 +242,7 @@ TEST(TrcRead, DuplicateNamesAreDisambiguatedWithWarning) {
 
 TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
   EXPECT_EQ(error_of(""), "empty file (0 bytes)");
-  EXPECT_EQ(error_of("  \n\n"), "the file holds only whitespace");
+  EXPECT_EQ(error_of("  \n\n"), "empty file: it holds only whitespace");
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\tabc\t5\t6\n")),
             "line 8, column 6: 'abc' is not a number");
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t6\nx\t0.01\t1\t2\t3\t4\t5\t6\n")),

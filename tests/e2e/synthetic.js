@@ -6,11 +6,12 @@ import { crc32, deflateSync } from 'node:zlib';
 import { zipSync } from 'fflate';
 
 // 5 frames, 2 markers, marker A missing in frame 3.
+// (A is never exactly 0, 0, 0: the reader warns about such a marker.)
 export const TINY_TRC =
   'PathFileType\t4\t(X/Y/Z)\ttiny.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n' +
   '100\t100\t5\t2\tmm\t100\t1\t5\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n' +
   [0, 1, 2, 3, 4]
-    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f}`}\t${10 + f}\t1\t2`)
+    .map((f) => `${f + 1}\t${f / 100}\t${f === 2 ? '\t\t' : `${f}\t${2 * f}\t${3 * f + 1}`}\t${10 + f}\t1\t2`)
     .join('\n') +
   '\n';
 
