@@ -61,6 +61,46 @@ export function numericRows(text) {
   return rows;
 }
 
+// Two tables of text compared cell by cell, allowing a difference of one unit
+// in a cell's last written decimal (a double that lands within rounding of a
+// printing boundary can print either way when native and wasm round the last
+// bits differently). Returns {shapeMismatch, nanMismatch, flips (cells that
+// differ by at most that unit), beyond (cells that differ by more), maxDiff,
+// cells}.
+export function compareTextCells(aText, bText) {
+  const cells = (text) =>
+    text
+      .split(/\r?\n/)
+      .filter((line) => /^\s*\d/.test(line))
+      .map((line) => line.split(/\t|,/));
+  const a = cells(aText);
+  const b = cells(bText);
+  const shapeMismatch = a.length !== b.length || a.some((row, i) => row.length !== b[i]?.length);
+  let nanMismatch = 0;
+  let flips = 0;
+  let beyond = 0;
+  let maxDiff = 0;
+  let count = 0;
+  for (let i = 0; i < Math.min(a.length, b.length); i++) {
+    for (let j = 0; j < Math.min(a[i].length, b[i].length); j++) {
+      count++;
+      const x = a[i][j].trim() === '' ? NaN : Number(a[i][j]);
+      const y = b[i][j].trim() === '' ? NaN : Number(b[i][j]);
+      if (Number.isNaN(x) || Number.isNaN(y)) {
+        if (Number.isNaN(x) !== Number.isNaN(y)) nanMismatch++;
+        continue;
+      }
+      const d = Math.abs(x - y);
+      maxDiff = Math.max(maxDiff, d);
+      if (d <= 1e-9) continue;
+      const decimals = (b[i][j].trim().split(/[eE]/)[0].split('.')[1] || '').length;
+      if (d <= 1.000001 * 10 ** -decimals) flips++;
+      else beyond++;
+    }
+  }
+  return { shapeMismatch, nanMismatch, flips, beyond, maxDiff, cells: count };
+}
+
 // Max |a - b| over two parsed tables; NaN must match NaN. Returns
 // {maxDiff, nanMismatch, shapeMismatch}.
 export function compareTables(a, b) {

@@ -15,6 +15,7 @@ import {
   GAPPY_TRIAL,
   cliPath,
   compareTables,
+  compareTextCells,
   dataDir,
   deleteMarkerTail,
   repoRoot,
@@ -210,11 +211,13 @@ describe.each(BUILDS)('$name build', (build) => {
           expect([0, 3], `${name}: ${r.stderr}`).toContain(r.status);
           const ref = readFileSync(out);
           if (!Buffer.from(result.output).equals(ref)) {
+            // text: the same cells, but for a few last-digit rounding flips
             const cmp =
               result.extension === 'c3d'
-                ? { maxDiff: Infinity, nanMismatch: 0 }
-                : compareTables(numericRows(outputText(result)), numericRows(ref.toString('utf8')));
-            if (cmp.shapeMismatch || cmp.nanMismatch || !(cmp.maxDiff <= 1e-9)) differ.push([name, cmp]);
+                ? { beyond: Infinity, nanMismatch: 0, flips: 0, cells: 0 }
+                : compareTextCells(outputText(result), ref.toString('utf8'));
+            if (cmp.shapeMismatch || cmp.nanMismatch || cmp.beyond || cmp.flips > 1e-3 * cmp.cells)
+              differ.push([name, cmp]);
           }
           // gap by gap: the same method, status, expectation (the CLI writes 10 digits)
           const cliGaps = JSON.parse(readFileSync(report, 'utf8')).gaps;
