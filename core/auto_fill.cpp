@@ -206,10 +206,6 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   const std::vector<std::string> local_reason =
       apply_method(Method::Local, original, local, gaps, opt, stats);
   Trial scratch = coordinates_only(trial);
-  std::vector<int> gapped;
-  for (const Gap& g : gaps)
-    if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
-  const FillChecks checks = fill_checks(trial, gapped);
   const double mm = mm_per_unit(trial.units);
   const double limit = opt.max_expected_error_mm / (mm > 0 ? mm : 1.0);
 
