@@ -13,8 +13,11 @@ import { cliPath, dataDir, repoRoot } from '../../scripts/web/data.mjs';
 import { createEngine } from '../../web/src/worker/engine.js';
 import { afterRequest, chromiumAvailable, launch, waitForReady } from './browser.js';
 
-export const DIST = join(repoRoot, 'dist');
-export const SINGLE = join(repoRoot, 'dist-single', 'gapless.html');
+// The built page and its single-file build; $GAPLESS_DIST and
+// $GAPLESS_DIST_SINGLE (the folders) test other builds of them (one
+// person's build beside others' in the same checkout).
+export const DIST = process.env.GAPLESS_DIST || join(repoRoot, 'dist');
+export const SINGLE = join(process.env.GAPLESS_DIST_SINGLE || join(repoRoot, 'dist-single'), 'gapless.html');
 
 // PCA R2 without self-validation (the page's pca-r2, Self-validate off),
 // spelled for the CLI.

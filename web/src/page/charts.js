@@ -1,6 +1,11 @@
 // X, Y and Z of the selected marker over time: three stacked uPlot charts
 // with a shared cursor, measured samples solid, filled samples dashed in the
-// fill colour, gaps shaded, and the viewer's current frame as a line. A click
+// fill colour, gaps shaded, the other candidates' fills of the gap under
+// review thin, faint and finely dashed under the fill, and the viewer's
+// current frame as a line. The container
+// says how many alternatives are drawn (data-alternatives, and their
+// data-alternative-methods) and which frames are shown (data-window:
+// "first-last", 0-based, when not the whole trial). A click
 // or drag on a chart moves the viewer to that frame. The frame line is an
 // element over the plot, moved by a transform: playing or scrubbing never
 // redraws the charts' canvases (a long trial's dense lines are slow to
@@ -8,11 +13,13 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { decimateColumns, frameAtTime } from '../shared/chart-data.js';
+import { alternativesRange } from '../shared/alternatives.js';
 
 const AXES = ['X', 'Y', 'Z'];
 const MEASURED = '#6cc4ff';
 const FILLED = '#ffa229';
 const GAP = 'rgba(255, 96, 96, 0.14)';
+const ALTERNATIVE = { width: 1.25, dash: [2, 4], alpha: 0.7 };
 
 export class MarkerCharts {
   constructor(container, { onFrame } = {}) {
@@ -22,6 +29,7 @@ export class MarkerCharts {
     this.frame = 0;
     this.t = [];
     this.intervals = [];
+    this.alternatives = []; // [{method, color, paths: [x, y, z] of {t, v}}]
     this.sync = uPlot.sync('gapless-marker');
     // The charts follow their box (the split above them, the window).
     this.size = null;
@@ -47,15 +55,31 @@ export class MarkerCharts {
     for (const p of this.plots) p.destroy();
     this.plots = [];
     this.container.replaceChildren();
+    this.showCount();
   }
 
-  // data: markerSeries().data; intervals: gapIntervals(); label: marker name.
+  showCount() {
+    const d = this.container.dataset;
+    const on = this.plots.length > 0;
+    d.alternatives = String(on ? this.alternatives.length : 0);
+    d.alternativeMethods = on ? this.alternatives.map((a) => a.method).join(',') : '';
+    if (on && this.window) d.window = this.window.join('-');
+    else delete d.window;
+  }
+
+  // data: markerSeries().data, of the frames `window` ([first, last]; null:
+  // every frame); times: the whole trial's time axis (frames are picked on
+  // it; data[0] when left out); intervals: gapIntervals(); alternatives:
+  // the other candidates' lines (shared/alternatives.js alternativePaths),
+  // drawn under the fill; label: marker name.
   // A long trial is drawn from about one min/max pair per pixel column
   // (decimateColumns); the full time axis stays for picking frames.
-  setData({ data, intervals, label, units }) {
+  setData({ data, times = data[0], window = null, intervals, alternatives = [], label, units }) {
     this.clear();
-    this.t = data[0];
+    this.t = times;
+    this.window = window;
     this.intervals = intervals;
+    this.alternatives = alternatives;
     const { width, height } = this.chartSize();
     this.size = `${width}x${height}`;
     const pixels = Math.ceil(width * Math.min(2, globalThis.devicePixelRatio || 1));
@@ -67,7 +91,7 @@ export class MarkerCharts {
         height,
         legend: { show: false },
         cursor: { sync: { key: this.sync.key }, drag: { x: false, y: false }, points: { show: false } },
-        scales: { x: { time: false } },
+        scales: { x: { time: false }, y: { range: (u, lo, hi) => this.range(a, lo, hi) } },
         axes: [
           {
             stroke: '#9aa4b1',
@@ -94,7 +118,7 @@ export class MarkerCharts {
           { label: `${axis} filled`, stroke: FILLED, width: 2, dash: [6, 3], points: { show: false } },
         ],
         hooks: {
-          drawClear: [(u) => this.shadeGaps(u)],
+          drawClear: [(u) => this.shadeGaps(u), (u) => this.drawAlternatives(u, a)],
           setSize: [(u) => this.placeNow(u)],
         },
       };
@@ -110,6 +134,53 @@ export class MarkerCharts {
       this.attachScrub(plot);
       this.plots.push(plot);
     });
+    this.showCount();
+  }
+
+  // uPlot's own range, widened to hold the alternatives of chart `axis`.
+  range(axis, lo, hi) {
+    const alt = alternativesRange(this.alternatives, axis);
+    if (lo == null && !alt) return [null, null];
+    const min = lo == null ? alt[0] : alt ? Math.min(lo, alt[0]) : lo;
+    const max = hi == null ? alt[1] : alt ? Math.max(hi, alt[1]) : hi;
+    return uPlot.rangeNum(min, max, 0.1, true);
+  }
+
+  // Drawn before the series, so the chosen fill's line lies over them.
+  drawAlternatives(u, axis) {
+    if (!this.alternatives.length) return;
+    const { ctx, bbox } = u;
+    ctx.save();
+    ctx.beginPath();
+    ctx.rect(bbox.left, bbox.top, bbox.width, bbox.height);
+    ctx.clip();
+    const ratio = globalThis.devicePixelRatio || 1;
+    ctx.lineWidth = ALTERNATIVE.width * ratio;
+    ctx.setLineDash(ALTERNATIVE.dash.map((d) => d * ratio));
+    ctx.globalAlpha = ALTERNATIVE.alpha;
+    for (const line of this.alternatives) {
+      const { t, v } = line.paths[axis];
+      const last = t.length - 1;
+      if (last < 0) continue;
+      // about one point per pixel column is all a line can show (the
+      // first and the last are always drawn)
+      const step = Math.max(1, Math.floor(t.length / Math.max(1, bbox.width)));
+      ctx.strokeStyle = line.color;
+      ctx.beginPath();
+      let open = false;
+      for (let i = 0; ; i = Math.min(last, i + step)) {
+        if (Number.isFinite(v[i])) {
+          const x = u.valToPos(t[i], 'x', true);
+          const y = u.valToPos(v[i], 'y', true);
+          if (open) ctx.lineTo(x, y);
+          else ctx.moveTo(x, y);
+          open = true;
+        } else open = false;
+        if (i === last) break;
+      }
+      ctx.stroke();
+    }
+    ctx.restore();
   }
 
   shadeGaps(u) {
@@ -126,10 +197,14 @@ export class MarkerCharts {
     ctx.restore();
   }
 
+  // (off the plot when the frame is outside the frames shown)
   placeNow(u) {
     if (!u.nowLine || !this.t.length) return;
-    const x = Math.round(u.valToPos(this.t[this.frame] ?? 0, 'x'));
-    u.nowLine.style.transform = `translateX(${Number.isFinite(x) ? x : -10}px)`;
+    const time = this.t[this.frame] ?? 0;
+    const { min, max } = u.scales.x;
+    const x = Math.round(u.valToPos(time, 'x'));
+    const inside = Number.isFinite(x) && !(time < min) && !(time > max);
+    u.nowLine.style.transform = `translateX(${inside ? x : -10}px)`;
   }
 
   // Pointer down/drag on the plot area picks the frame under the pointer.

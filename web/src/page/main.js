@@ -1,7 +1,7 @@
 // The page: wires the session (open, fill, cancel: session.js), the Fill
-// form, the trial's views, playback, the gap tables, the downloads and the
-// batch panel to the DOM and to each other. All parsing and filling happens
-// in the worker.
+// form, the trial's views, playback, the gap tables, the review, the
+// downloads and the batch panel to the DOM and to each other. All parsing
+// and filling happens in the worker.
 import './styles/base.css';
 import './styles/form.css';
 import './styles/stage.css';
@@ -87,6 +87,8 @@ const trialView = new TrialView(
     legend: $('gap-legend'),
     errorPlot: $('error-plot'),
     errorPlotPanel: $('error-plot-panel'),
+    ghostLabels: $('ghost-labels'),
+    altLegend: $('alt-legend'),
   },
   { onFrame: (frame) => playback.setFrame(frame) },
 );
@@ -127,18 +129,24 @@ const review = new ReviewPanel(
     redo: $('review-redo'),
     belowMm: $('accept-below-mm'),
     acceptBelow: $('accept-below'),
+    deselect: $('gap-deselect'),
   },
   {
     tables,
     send: (decisions) => session.review(decisions),
-    // (the existing jump: the marker selected, playback at the gap's first frame)
-    jump: (marker, frame) => {
-      trialView.selectMarker(marker);
-      playback.setFrame(frame);
-    },
+    jump: (marker, frame) => jumpTo(marker, frame),
+    // the other candidates of the gap selected, in the charts and the viewer
+    onSelection: (gap, index) => trialView.showAlternatives(gap, index),
   },
 );
 review.installKeys(document);
+
+// The marker selected, playback at the frame (a gap's first).
+function jumpTo(marker, frame) {
+  playback.stop();
+  trialView.selectMarker(marker);
+  playback.setFrame(frame);
+}
 
 ui.fill.addEventListener('click', () => session.fillWith(form.options()));
 ui.cancel.addEventListener('click', () => session.cancel());

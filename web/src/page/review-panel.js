@@ -2,7 +2,8 @@
 // (review.js), its filters, the buttons for the selected gap (accept,
 // reject, no data, another candidate's fill), accept all below X mm, undo
 // and redo, and the keys: N / P the next and previous gap listed, A accept,
-// R reject, Z undo, Shift+Z or Y redo (not while typing in a field).
+// R reject, Z undo, Shift+Z or Y redo, Escape: no gap selected (not while
+// typing in a field).
 //
 // After each decision the whole list goes to the worker (`send`, the
 // session's review): the core applies it to the fill, and its reply (the
@@ -31,14 +32,17 @@ export function isTyping(el) {
 
 export class ReviewPanel {
   // el: {bar, selection, marker, method, status (the filters), accept,
-  // reject, noData, choose, undo, redo, belowMm, acceptBelow, count};
-  // tables: the GapTables; send(decisions) -> a promise, once applied;
-  // jump(marker, frame): show that marker at that frame.
-  constructor(el, { tables, send, jump }) {
+  // reject, noData, choose, undo, redo, belowMm, acceptBelow, count,
+  // deselect}; tables: the GapTables; send(decisions) -> a promise, once
+  // applied; jump(marker, frame): show that marker at that frame;
+  // onSelection(gap, index): the report gap selected (null: none),
+  // after every change of the selection or of the fill.
+  constructor(el, { tables, send, jump, onSelection = () => {} }) {
     this.el = el;
     this.tables = tables;
     this.send = send;
     this.jump = jump;
+    this.onSelection = onSelection;
     this.review = new Review();
     this.view = null; // {trial, report, coreReport, limitMm, isAccepted}
     this.base = []; // the fill's gaps, before any decision
@@ -52,6 +56,7 @@ export class ReviewPanel {
     on(el.undo, 'click', () => this.history('undo'));
     on(el.redo, 'click', () => this.history('redo'));
     on(el.acceptBelow, 'click', () => this.acceptBelow());
+    on(el.deselect, 'click', () => this.selectGap(null));
     for (const key of ['marker', 'method', 'status'])
       on(el[key], 'change', () => {
         this.review.setFilter({ [key]: el[key].value });
@@ -65,6 +70,14 @@ export class ReviewPanel {
     const g = this.review.item(this.review.select(index));
     this.showSelection({ focus });
     if (g && this.view) this.jump(this.view.report.gaps[g.index].marker, g.start);
+  }
+
+  // The selected gap's report entry to the views (null: none).
+  showSelected() {
+    const r = this.review;
+    const g = this.view && r.item(r.selected);
+    if (g) this.onSelection(this.view.report.gaps[g.index], g.index);
+    else this.onSelection(null, null);
   }
 
   sortBy(key) {
@@ -81,6 +94,7 @@ export class ReviewPanel {
       this.review.reset([]);
       this.tables.clear();
       this.el.bar.hidden = true;
+      this.showSelected();
       return;
     }
     const { report, coreReport } = filled;
@@ -115,9 +129,11 @@ export class ReviewPanel {
     this.tables.select(g ? g.index : null, { focus });
     const { el } = this;
     const d = g && r.decision(g.index);
+    const yours = d ? ` (your decision: ${d.action}${d.method ? ` ${d.method}` : ''})` : '';
     el.selection.textContent = g
-      ? `${g.marker}, ${this.rows[g.index].firstFrame}–${this.rows[g.index].lastFrame}: ${g.status}${d ? ` (your decision: ${d.action}${d.method ? ` ${d.method}` : ''})` : ''}`
+      ? `${g.marker}, ${this.rows[g.index].firstFrame}–${this.rows[g.index].lastFrame}: ${g.status}${yours}`
       : 'No gap selected (N: the next one).';
+    if (el.deselect) el.deselect.disabled = !g;
     el.accept.disabled = !g || !r.can(g.index, 'accept');
     el.reject.disabled = el.noData.disabled = !g;
     const alternatives = g ? g.alternatives : [];
@@ -130,6 +146,7 @@ export class ReviewPanel {
     el.undo.disabled = !r.canUndo;
     el.redo.disabled = !r.canRedo;
     el.acceptBelow.disabled = !r.items.length;
+    this.showSelected();
   }
 
   // ---------- decisions
@@ -184,6 +201,7 @@ export class ReviewPanel {
         r: () => this.decide('reject'),
         z: () => this.history(e.shiftKey ? 'redo' : 'undo'),
         y: () => this.history('redo'),
+        escape: () => this.selectGap(null),
       }[key];
       if (!act) return;
       e.preventDefault();

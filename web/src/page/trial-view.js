@@ -1,6 +1,8 @@
 // The open trial on the page: its summary, the three.js stick figure, the
 // gap overview (and, after a fill, each gap's colour and the legend), the
 // charts of the selected marker, and the expected error against gap length.
+// For the gap under review, the other candidates' fills: faint lines in the
+// charts, ghost markers in the viewer, and their legend (alternatives-view.js).
 import { Viewer, ViewSplit } from './viewer.js';
 import { MarkerCharts } from './charts.js';
 import { GapOverview, renderErrorLegend } from './gap-overview.js';
@@ -8,15 +10,20 @@ import { ErrorPlot } from './error-plot.js';
 import { mmPerUnit } from '../shared/geometry.js';
 import { allSampleKinds, gapIntervals, markerSeries } from '../shared/chart-data.js';
 import { frameTimes } from './playback.js';
+import { alternativesOf, alternativePaths } from '../shared/alternatives.js';
+import { renderAlternativesLegend } from './alternatives-view.js';
 
 // A long trial's charts are built in a task of their own (after the
 // viewer's and the overview's), so opening it does not hold the page's
 // thread for all of it at once.
 const LONG_TRIAL_FRAMES = 20000;
+// Frames shown on each side of the gap under review, at least.
+const GAP_MARGIN = 25;
 
 export class TrialView {
   // el: {summary, canvas, viewerMessage, markerLabel, upAxis, follow,
-  // resetView, split, chart, overview, legend, errorPlot, errorPlotPanel}.
+  // resetView, split, chart, overview, legend, errorPlot, errorPlotPanel,
+  // ghostLabels, altLegend}.
   // onFrame(frame): a click on a chart picks a frame; onSelect(marker):
   // after a marker is selected.
   constructor(el, { onFrame, onSelect = () => {} }) {
@@ -29,9 +36,16 @@ export class TrialView {
     this.selected = -1;
     this.frame = 0;
     this.chartsPending = 0;
+    this.altGap = null; // the gap under review (a report gap), and its alternatives
+    this.alternatives = [];
+    this.altLines = [];
     this.viewer = null;
     try {
-      this.viewer = new Viewer(el.canvas, { follow: el.follow, resetView: el.resetView });
+      this.viewer = new Viewer(el.canvas, {
+        follow: el.follow,
+        resetView: el.resetView,
+        ghostLabels: el.ghostLabels,
+      });
     } catch (e) {
       el.viewerMessage.hidden = false;
       el.viewerMessage.textContent = `3D view unavailable (WebGL could not start: ${e.message}). Filling still works.`;
@@ -87,6 +101,38 @@ export class TrialView {
     this.viewer?.updateData(filled.xyz, this.kinds);
     this.showValidation(filled.report, { limitMm, validated });
     this.renderCharts();
+  }
+
+  // The gap under review (a report gap with its alternatives, and its
+  // index in the report), or null: its other candidates drawn faintly in
+  // the charts and as ghosts in 3D.
+  showAlternatives(gap, index = null) {
+    if (gap === this.altGap) return;
+    const t = this.trial;
+    this.altGap = gap && t ? gap : null;
+    this.alternatives = this.altGap ? alternativesOf(gap) : [];
+    this.altLines = this.alternatives.length
+      ? alternativePaths(this.alternatives, gap, t.xyz, t.markers.length, this.t)
+      : [];
+    this.viewer?.setGhosts(this.altGap, this.alternatives);
+    renderAlternativesLegend(this.el.altLegend, this.altGap ? index : null, this.alternatives, this.altGap);
+    this.renderCharts();
+  }
+
+  // Whether the charts show the gap under review (they show its marker).
+  chartsOnGap() {
+    return !!this.altGap && this.altGap.marker === this.selected;
+  }
+
+  // The frames the charts show: the gap under review and as many frames on
+  // each side (at least GAP_MARGIN), so its fill and the alternatives can be
+  // told apart; else the whole trial. -> [first, last] (0-based)
+  chartWindow() {
+    const n = this.trial.numFrames;
+    if (!this.chartsOnGap()) return [0, n - 1];
+    const { start, end } = this.altGap;
+    const pad = Math.max(GAP_MARGIN, end - start + 1);
+    return [Math.max(0, start - pad), Math.min(n - 1, end + pad)];
   }
 
   // Gap colours by expected error, their legend, and the expected error
@@ -167,9 +213,14 @@ export class TrialView {
     const { data } = markerSeries(t.xyz, this.filledXyz, t.markers.length, t.numFrames, this.selected, this.t, {
       typed: t.numFrames > LONG_TRIAL_FRAMES,
     });
+    const [lo, hi] = this.chartWindow();
+    const whole = lo === 0 && hi === t.numFrames - 1;
     this.charts.setData({
-      data,
+      data: whole ? data : data.map((c) => c.slice(lo, hi + 1)),
+      times: this.t,
+      window: whole ? null : [lo, hi],
       intervals: gapIntervals(t.gaps, this.selected, this.t),
+      alternatives: this.chartsOnGap() ? this.altLines : [],
       label: t.markers[this.selected],
       units: t.units,
     });

@@ -173,6 +173,7 @@ export const sceneMethods = {
     this.ring.geometry.setDrawRange(0, shown ? 1 : 0);
     ring.needsUpdate = true;
     this.showSelection(si < 0 || si >= m ? null : visible[si]);
+    this.writeGhosts();
     this.requestRender();
   },
 

@@ -19,7 +19,8 @@
 // data-selected-color (the marker's own colour, #rrggbb) and data-ring.
 //
 // The camera's code is in viewer-camera.js, the scene's (markers, segments,
-// ring, floor grid) in viewer-scene.js, and ViewSplit in viewer-split.js.
+// ring, floor grid) in viewer-scene.js, the ghost markers of the gap under
+// review (data-ghosts) in viewer-ghosts.js, and ViewSplit in viewer-split.js.
 import {
   BufferGeometry,
   Group,
@@ -35,14 +36,16 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { mmPerUnit, robustBounds } from '../shared/geometry.js';
 import { cameraMethods, FOV } from './viewer-camera.js';
 import { COLORS, discTexture, dynamicAttribute, ringTexture, sceneMethods } from './viewer-scene.js';
+import { ghostMethods } from './viewer-ghosts.js';
 
 export { COLORS } from './viewer-scene.js';
 export { ViewSplit } from './viewer-split.js';
 
 export class Viewer {
-  // canvas: the WebGL canvas. follow: the "Follow pelvis" checkbox, and
-  // resetView: a button that frames the figure again (both optional).
-  constructor(canvas, { follow = null, resetView = null } = {}) {
+  // canvas: the WebGL canvas. follow: the "Follow pelvis" checkbox,
+  // resetView: a button that frames the figure again, ghostLabels: the
+  // element over the canvas for the ghost markers' labels (all optional).
+  constructor(canvas, { follow = null, resetView = null, ghostLabels = null } = {}) {
     this.canvas = canvas;
     this.renderer = new WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(2, globalThis.devicePixelRatio || 1));
@@ -58,6 +61,7 @@ export class Viewer {
     canvas.addEventListener('dblclick', () => this.resetView());
     this.root = new Group(); // data axes -> three's Y-up
     this.scene.add(this.root);
+    this.initGhosts(ghostLabels);
     this.grid = null;
     this.texture = discTexture();
     this.ringTexture = ringTexture();
@@ -130,6 +134,7 @@ export class Viewer {
     this.setUpAxis(trial.upAxis || 'y', { frame: false });
     this.setFollow(this.travels(), { frame: false });
     this.frameCamera();
+    this.setGhosts(null);
     this.setFrame(this.frame);
   }
 
@@ -197,6 +202,7 @@ export class Viewer {
   renderNow() {
     this.renderer.render(this.scene, this.camera);
     this.renderCount++;
+    this.placeGhostLabels();
   }
 
   // The canvas follows its box (the split between the view and the charts,
@@ -217,4 +223,4 @@ export class Viewer {
   }
 }
 
-Object.assign(Viewer.prototype, cameraMethods, sceneMethods);
+Object.assign(Viewer.prototype, cameraMethods, sceneMethods, ghostMethods);
