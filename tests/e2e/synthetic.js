@@ -95,8 +95,10 @@ export function zipOf(name, text) {
 // A tab TRC in metres whose frames the file numbers from `firstFrame`:
 // `markers` markers on one moving, turning body (so PCA and rigid fits have
 // structure to use), at 100 Hz, written with 6 decimals (1 µm). `gaps`:
-// [[marker, start (0-based), length], ...] left empty.
-export function metresTrc({ markers = 8, frames = 400, firstFrame = 1001, gaps = [[2, 150, 30]] } = {}) {
+// [[marker, start (0-based), length], ...] left empty; `knocked`: [[marker,
+// start, length, dx (m)], ...] measured `dx` off along X (a marker knocked
+// loose, a ghost: what the core lists as suspect frames).
+export function metresTrc({ markers = 8, frames = 400, firstFrame = 1001, gaps = [[2, 150, 30]], knocked = [] } = {}) {
   const names = Array.from({ length: markers }, (_, i) => `M${i + 1}`);
   const lines = [
     'PathFileType\t4\t(X/Y/Z)\tmetres.trc',
@@ -125,7 +127,11 @@ export function metresTrc({ markers = 8, frames = 400, firstFrame = 1001, gaps =
       // a body 0.4 m long, 0.3 m wide, 1.5 m tall; each marker wobbles a little on its own
       const p = [0.4 * ((m % 4) / 3 - 0.5), 0.3 * ((m % 2) - 0.5), 0.8 + 0.1 * m];
       const wobble = 0.002 * Math.sin(3 * t + m);
-      const x = c * p[0] - s * p[1] + move[0] + wobble;
+      const off = knocked.reduce(
+        (sum, [km, start, length, dx]) => (km === m && f >= start && f < start + length ? sum + dx : sum),
+        0,
+      );
+      const x = c * p[0] - s * p[1] + move[0] + wobble + off;
       const y = s * p[0] + c * p[1] + move[1];
       const z = p[2] + move[2] + wobble;
       row.push(x.toFixed(6), y.toFixed(6), z.toFixed(6));

@@ -1,12 +1,12 @@
 // X, Y and Z of the selected marker over time: three stacked uPlot charts
 // with a shared cursor, measured samples solid, filled samples dashed in the
-// fill colour, gaps shaded, the other candidates' fills of the gap under
-// review thin, faint and finely dashed under the fill, and the viewer's
-// current frame as a line. The container
+// fill colour, gaps shaded, suspect frames shaded in another tint, the other
+// candidates' fills of the gap under review thin, faint and finely dashed
+// under the fill, and the viewer's current frame as a line. The container
 // says how many alternatives are drawn (data-alternatives, and their
 // data-alternative-methods) and which frames are shown (data-window:
-// "first-last", 0-based, when not the whole trial). A click
-// or drag on a chart moves the viewer to that frame. The frame line is an
+// "first-last", 0-based, when not the whole trial). A click or drag on a
+// chart moves the viewer to that frame. The frame line is an
 // element over the plot, moved by a transform: playing or scrubbing never
 // redraws the charts' canvases (a long trial's dense lines are slow to
 // rasterise without a GPU).
@@ -19,6 +19,7 @@ const AXES = ['X', 'Y', 'Z'];
 const MEASURED = '#6cc4ff';
 const FILLED = '#ffa229';
 const GAP = 'rgba(255, 96, 96, 0.14)';
+const SUSPECT = 'rgba(242, 227, 107, 0.16)';
 const ALTERNATIVE = { width: 1.25, dash: [2, 4], alpha: 0.7 };
 
 export class MarkerCharts {
@@ -29,6 +30,7 @@ export class MarkerCharts {
     this.frame = 0;
     this.t = [];
     this.intervals = [];
+    this.suspects = [];
     this.alternatives = []; // [{method, color, paths: [x, y, z] of {t, v}}]
     this.sync = uPlot.sync('gapless-marker');
     // The charts follow their box (the split above them, the window).
@@ -69,16 +71,18 @@ export class MarkerCharts {
 
   // data: markerSeries().data, of the frames `window` ([first, last]; null:
   // every frame); times: the whole trial's time axis (frames are picked on
-  // it; data[0] when left out); intervals: gapIntervals(); alternatives:
-  // the other candidates' lines (shared/alternatives.js alternativePaths),
-  // drawn under the fill; label: marker name.
+  // it; data[0] when left out); intervals: gapIntervals(); suspects: the
+  // suspect frames' intervals (the same form); alternatives: the other
+  // candidates' lines (shared/alternatives.js alternativePaths), drawn
+  // under the fill; label: marker name.
   // A long trial is drawn from about one min/max pair per pixel column
   // (decimateColumns); the full time axis stays for picking frames.
-  setData({ data, times = data[0], window = null, intervals, alternatives = [], label, units }) {
+  setData({ data, times = data[0], window = null, intervals, suspects = [], alternatives = [], label, units }) {
     this.clear();
     this.t = times;
     this.window = window;
     this.intervals = intervals;
+    this.suspects = suspects;
     this.alternatives = alternatives;
     const { width, height } = this.chartSize();
     this.size = `${width}x${height}`;
@@ -186,13 +190,18 @@ export class MarkerCharts {
   shadeGaps(u) {
     const { ctx, bbox } = u;
     ctx.save();
-    ctx.fillStyle = GAP;
-    for (const [t0, t1] of this.intervals) {
-      const x0 = u.valToPos(t0, 'x', true);
-      const x1 = u.valToPos(t1, 'x', true);
-      const left = Math.max(bbox.left, Math.min(x0, x1));
-      const right = Math.min(bbox.left + bbox.width, Math.max(x0, x1));
-      if (right > left) ctx.fillRect(left, bbox.top, Math.max(1, right - left), bbox.height);
+    for (const [intervals, color] of [
+      [this.intervals, GAP],
+      [this.suspects, SUSPECT],
+    ]) {
+      ctx.fillStyle = color;
+      for (const [t0, t1] of intervals) {
+        const x0 = u.valToPos(t0, 'x', true);
+        const x1 = u.valToPos(t1, 'x', true);
+        const left = Math.max(bbox.left, Math.min(x0, x1));
+        const right = Math.min(bbox.left + bbox.width, Math.max(x0, x1));
+        if (right > left) ctx.fillRect(left, bbox.top, Math.max(1, right - left), bbox.height);
+      }
     }
     ctx.restore();
   }

@@ -1,7 +1,7 @@
 // The page: wires the session (open, fill, cancel: session.js), the Fill
 // form, the trial's views, playback, the gap tables, the review, the
-// downloads and the batch panel to the DOM and to each other. All parsing
-// and filling happens in the worker.
+// suspect frames, the downloads and the batch panel to the DOM and to each
+// other. All parsing and filling happens in the worker.
 import './styles/base.css';
 import './styles/form.css';
 import './styles/stage.css';
@@ -15,6 +15,7 @@ import { TrialView } from './trial-view.js';
 import { Playback } from './playback.js';
 import { GapTables } from './gap-table.js';
 import { ReviewPanel } from './review-panel.js';
+import { SuspectsPanel } from './suspects-panel.js';
 import { BatchPanel } from './batch-panel.js';
 import { poolSize } from './batch.js';
 import { renderError, renderProgress, renderStatus } from './status.js';
@@ -60,6 +61,7 @@ const session = new Session({
       trialView.showTrial(session.file.name, reply);
       form.setMarkers(reply.trial.markers);
       review.show(null, null);
+      suspects.show(null, null);
       playback.setTrial(reply.trial, trialView.t);
       trialView.selectMarker(trialView.firstMarker());
       playback.setFrame(0);
@@ -68,6 +70,7 @@ const session = new Session({
       const limitMm = session.limitOf(options);
       trialView.showFilled(filled, { limitMm, validated: session.validated(options) });
       review.show(session.trial, filled, { limitMm, isAccepted: (name, start) => session.isAccepted(name, start) });
+      suspects.show(session.trial, filled);
     },
   },
 });
@@ -141,12 +144,18 @@ const review = new ReviewPanel(
 );
 review.installKeys(document);
 
-// The marker selected, playback at the frame (a gap's first).
+// The marker selected, playback at the frame (a gap's or suspect run's first).
 function jumpTo(marker, frame) {
   playback.stop();
   trialView.selectMarker(marker);
   playback.setFrame(frame);
 }
+
+// The fill's suspect frames: listed, never changed; a row jumps to its run.
+const suspects = new SuspectsPanel(
+  { panel: $('suspects-panel'), table: $('suspects-table'), note: $('suspects-note') },
+  { jump: jumpTo },
+);
 
 ui.fill.addEventListener('click', () => session.fillWith(form.options()));
 ui.cancel.addEventListener('click', () => session.cancel());

@@ -36,6 +36,7 @@ export class TrialView {
     this.selected = -1;
     this.frame = 0;
     this.chartsPending = 0;
+    this.suspects = []; // the fill's suspect frames ({marker, start, end})
     this.altGap = null; // the gap under review (a report gap), and its alternatives
     this.alternatives = [];
     this.altLines = [];
@@ -61,6 +62,7 @@ export class TrialView {
   showTrial(name, { trial, skeleton, upAxis }) {
     this.trial = trial;
     this.filledXyz = null;
+    this.suspects = [];
     this.frame = 0;
     this.t = frameTimes(trial);
     this.kinds = allSampleKinds(trial.xyz, null, trial.markers.length, trial.numFrames);
@@ -99,6 +101,7 @@ export class TrialView {
     this.filledXyz = filled.xyz;
     this.kinds = allSampleKinds(t.xyz, filled.xyz, t.markers.length, t.numFrames);
     this.viewer?.updateData(filled.xyz, this.kinds);
+    this.suspects = filled.report.suspects || [];
     this.showValidation(filled.report, { limitMm, validated });
     this.renderCharts();
   }
@@ -220,6 +223,7 @@ export class TrialView {
       times: this.t,
       window: whole ? null : [lo, hi],
       intervals: gapIntervals(t.gaps, this.selected, this.t),
+      suspects: gapIntervals(this.suspects, this.selected, this.t),
       alternatives: this.chartsOnGap() ? this.altLines : [],
       label: t.markers[this.selected],
       units: t.units,
