@@ -138,6 +138,17 @@ describe('names and gap rows', () => {
     expect(gapRows(trial, report, { gaps: [core.gaps[1]] }).map((r) => r.firstFrame)).toEqual([13, 11]);
   });
 
+  it("rows carry the reason the core recorded with a review decision ('' for none)", () => {
+    const core = {
+      gaps: [
+        { marker: 'B', start: 2, end: 4, first_frame: 113, last_frame: 115, decision_why: 'a swap' },
+        { marker: 'A', start: 0, end: 0, first_frame: 111, last_frame: 111 },
+      ],
+    };
+    expect(gapRows(trial, report, core).map((r) => r.why)).toEqual(['a swap', '']);
+    expect(gapRows(trial, report).map((r) => r.why)).toEqual(['', '']);
+  });
+
   it("the file's frame numbers, else the frame's index + 1, as the core numbers them", () => {
     expect(fileFrame(new Float64Array([101, 102, 103]), 3, 1)).toBe(102);
     expect(fileFrame(new Float64Array([101, NaN, 103]), 3, 1)).toBe(2);

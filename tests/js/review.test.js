@@ -132,6 +132,22 @@ describe('review decisions', () => {
     expect(r.acceptBelow(NaN)).toBe(0);
   });
 
+  it('a reason goes with a decision, and with each gap accepted below X mm', () => {
+    const r = fresh();
+    expect(r.decide(0, 'reject', { why: 'a swap' })).toBe(true);
+    expect(r.decisions()).toEqual([{ gap: 0, action: 'reject', why: 'a swap' }]);
+    // the same action with another reason is a new decision (an undo step)
+    expect(r.decide(0, 'reject', { why: 'a ghost' })).toBe(true);
+    expect(r.decide(0, 'reject', { why: 'a ghost' })).toBe(false);
+    r.undo();
+    expect(r.decision(0).why).toBe('a swap');
+    expect(r.acceptBelow(5, { why: 'below 5 mm' })).toBe(2);
+    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', 'below 5 mm', 'below 5 mm']);
+    r.undo();
+    expect(r.acceptBelow(5)).toBe(2);
+    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', undefined, undefined]);
+  });
+
   it('update keeps decisions, history and selection; reset clears them', () => {
     const r = fresh();
     r.decide(1, 'reject');

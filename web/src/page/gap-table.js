@@ -6,11 +6,14 @@
 // Every row of the gap table is a hook for tests and scripts:
 // data-testid="gap-row", data-marker (the marker's index), data-start and
 // data-end (0-based frame indices, inclusive), data-status (filled |
-// not-filled | rejected | accepted | no-data), data-quality (good | fair |
+// not-filled | rejected | accepted | no-data), data-method (the method of
+// its fill, or auto's when none), data-quality (good | fair |
 // poor | unfilled), data-error (the overview's class), data-expected-mm
 // (the expected mean error in mm, when there is one) and data-warnings (how
-// many), data-gap (its index in the report) and aria-selected (the review's
-// selected gap). What people read is the file's own frame numbers and mm.
+// many), data-gap (its index in the report), data-why (the reason given
+// with a review decision on it, as the core recorded it; left out when
+// none; also shown in its status cell, data-testid="gap-why", and its
+// tooltip) and aria-selected (the review's selected gap). What people read is the file's own frame numbers and mm.
 // The rows come in the review's order (review.js), sorted by a header's
 // button.
 import { acceptedOverLimit, classifyGap, formatMm as mm, gapQuality, gapRows } from '../shared/gaps.js';
@@ -37,7 +40,22 @@ const GAP_COLUMNS = [
   { label: 'Method', sort: 'method', text: (r) => r.method },
   // (a held gap's status is the core's reason, "not filled: best candidate
   // X expects Y mm > limit Z mm"; the row's class says held)
-  { label: 'Status', sort: 'status', text: (r) => r.status, className: 'status' },
+  {
+    label: 'Status',
+    sort: 'status',
+    className: 'status',
+    fill: (td, r) => {
+      td.append(r.status);
+      // (a rejected or no-data gap's reason already ends with it)
+      if (!r.why || r.status.endsWith(r.why)) return;
+      const why = document.createElement('span');
+      why.className = 'gap-why';
+      why.setAttribute('data-testid', 'gap-why');
+      why.textContent = `“${r.why}”`;
+      why.title = `Your reason: ${r.why}`;
+      td.append(' ', why);
+    },
+  },
   {
     label: 'Expected error',
     sort: 'expected',
@@ -184,11 +202,13 @@ export class GapTables {
         tr.dataset.start = String(g.start);
         tr.dataset.end = String(g.end);
         tr.dataset.status = r.state;
+        tr.dataset.method = r.method;
         tr.dataset.quality = gapQuality(g, c.key);
         tr.dataset.error = c.key;
         if (r.expectedMeanMm != null) tr.dataset.expectedMm = String(r.expectedMeanMm);
         tr.dataset.warnings = String(r.warnings.length);
-        tr.title = c.text;
+        if (r.why) tr.dataset.why = r.why;
+        tr.title = r.why ? `${c.text} · your reason: ${r.why}` : c.text;
         cells(tr, GAP_COLUMNS, r, {});
         return tr;
       }),

@@ -132,6 +132,7 @@ const review = new ReviewPanel(
     redo: $('review-redo'),
     belowMm: $('accept-below-mm'),
     acceptBelow: $('accept-below'),
+    reason: $('gap-reason'),
     deselect: $('gap-deselect'),
   },
   {

@@ -3,7 +3,8 @@
 // reject, no data, another candidate's fill), accept all below X mm, undo
 // and redo, and the keys: N / P the next and previous gap listed, A accept,
 // R reject, Z undo, Shift+Z or Y redo, Escape: no gap selected (not while
-// typing in a field).
+// typing in a field). The reason field's text goes with the next decision
+// (the core's `why`, the report's decision_why) and is then cleared.
 //
 // After each decision the whole list goes to the worker (`send`, the
 // session's review): the core applies it to the fill, and its reply (the
@@ -33,9 +34,9 @@ export function isTyping(el) {
 export class ReviewPanel {
   // el: {bar, selection, marker, method, status (the filters), accept,
   // reject, noData, choose, undo, redo, belowMm, acceptBelow, count,
-  // deselect}; tables: the GapTables; send(decisions) -> a promise, once
-  // applied; jump(marker, frame): show that marker at that frame;
-  // onSelection(gap, index): the report gap selected (null: none),
+  // reason, deselect}; tables: the GapTables; send(decisions) -> a
+  // promise, once applied; jump(marker, frame): show that marker at that
+  // frame; onSelection(gap, index): the report gap selected (null: none),
   // after every change of the selection or of the fill.
   constructor(el, { tables, send, jump, onSelection = () => {} }) {
     this.el = el;
@@ -129,7 +130,9 @@ export class ReviewPanel {
     this.tables.select(g ? g.index : null, { focus });
     const { el } = this;
     const d = g && r.decision(g.index);
-    const yours = d ? ` (your decision: ${d.action}${d.method ? ` ${d.method}` : ''})` : '';
+    const yours = d
+      ? ` (your decision: ${d.action}${d.method ? ` ${d.method}` : ''}${d.why ? `, “${d.why}”` : ''})`
+      : '';
     el.selection.textContent = g
       ? `${g.marker}, ${this.rows[g.index].firstFrame}–${this.rows[g.index].lastFrame}: ${g.status}${yours}`
       : 'No gap selected (N: the next one).';
@@ -151,14 +154,26 @@ export class ReviewPanel {
 
   // ---------- decisions
 
+  // The reason typed for the next decision ('' for none).
+  reason() {
+    return this.el.reason ? this.el.reason.value.trim() : '';
+  }
+
+  // A decision taken: the reason went with it.
+  used() {
+    if (this.el.reason) this.el.reason.value = '';
+    this.changed();
+  }
+
   decide(action, method) {
     const g = this.review.item(this.review.selected);
-    if (g && this.review.decide(g.index, action, { method })) this.changed();
+    const why = this.reason() || undefined;
+    if (g && this.review.decide(g.index, action, { method, why })) this.used();
     else this.showSelection();
   }
 
   acceptBelow() {
-    if (this.review.acceptBelow(Number(this.el.belowMm.value))) this.changed();
+    if (this.review.acceptBelow(Number(this.el.belowMm.value), { why: this.reason() || undefined })) this.used();
   }
 
   history(which) {

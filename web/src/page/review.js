@@ -192,14 +192,14 @@ export class Review {
   }
 
   // Accepts every listed gap not decided yet whose fill (written or held)
-  // is expected below `mm`. -> how many.
-  acceptBelow(mm) {
+  // is expected below `mm`, each with `why` when given. -> how many.
+  acceptBelow(mm, { why } = {}) {
     if (!Number.isFinite(mm)) return 0;
     const list = this.visible()
       .map((i) => this.item(i))
       .filter((g) => !this.byGap.has(g.index) && g.expectedMm != null && g.expectedMm < mm)
       .filter((g) => this.can(g.index, 'accept'))
-      .map((g) => ({ index: g.index, action: 'accept' }));
+      .map((g) => ({ index: g.index, action: 'accept', why }));
     return this.decideMany(list) ? list.length : 0;
   }
 

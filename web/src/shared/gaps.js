@@ -153,8 +153,9 @@ export function gapQuality(gap, key) {
 // the parsed reportJson, is given; else the trial's frameNumbers); seconds
 // from the rate. Each row carries the chosen fill's expectation in mm
 // (unrounded; null if none), every warning about the gap (its own and the
-// report's that name it), and, for a gap auto held back over the limit, the
-// held method and its expectation.
+// report's that name it), for a gap auto held back over the limit, the
+// held method and its expectation, and the user's reason for a review
+// decision on it (the core report's decision_why; '' for none).
 export function gapRows(trial, report, coreReport = null) {
   const rate = trial.rate > 0 ? trial.rate : 0;
   const scale = mmPerUnitOf(trial.units);
@@ -182,6 +183,7 @@ export function gapRows(trial, report, coreReport = null) {
       overLimit: !!g.overLimit,
       heldMethod: g.heldMethod || null,
       heldExpectedMm: g.overLimit ? heldExpectedMm(g) : null,
+      why: c && typeof c.decision_why === 'string' ? c.decision_why : '',
     };
   });
 }
