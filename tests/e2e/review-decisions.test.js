@@ -1,11 +1,13 @@
-// Review decisions with their reasons (issue 14): the reason typed with a decision
+// Review decisions that last (issue 14): the reason typed with a decision
 // goes with it to the core (decision_why), into the gap's row, its tooltip
-// and the downloaded report. Chromium against dist/, a synthetic trial;
-// every wait is on the page's state, never a fixed sleep.
+// and the downloaded report; and a new fill of the same trial keeps the
+// decisions whose gap is still the same, applied again by the core, and
+// says how many were kept and which were dropped. Chromium against dist/, a
+// synthetic trial; every wait is on the page's state, never a fixed sleep.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { afterRequest } from './browser.js';
-import { fill, openFile, openPage, serveDist, watchPage } from './setup.js';
+import { afterRequest, statusRequest, waitForRequest } from './browser.js';
+import { chooseMethod, fill, openFile, openPage, serveDist, watchPage } from './setup.js';
 import { metresTrc } from './synthetic.js';
 
 const server = serveDist();
@@ -48,6 +50,16 @@ const otherMethod = async (page, gap) => {
 
 const decisions = (page) => page.evaluate(() => window.gapless.state.review.decisions);
 const coreReport = (page) => page.evaluate(() => JSON.parse(window.gapless.state.filled.reportJson));
+
+// A fill (the Fill button) and the review request that re-applies the
+// decisions it kept, both finished. -> the carry note's data.
+async function refill(page) {
+  const before = await statusRequest(page);
+  await page.click('[data-testid=fill-button]');
+  await waitForRequest(page, before); // the fill
+  await waitForRequest(page, before + 1); // the review it starts
+  return page.$eval('[data-testid=review-carry]', (p) => ({ ...p.dataset, hidden: p.hidden, text: p.textContent }));
+}
 
 describe('review decisions', () => {
   it('a reason goes with the next decision: the row, its tooltip, the report’s decision_why', async () => {
@@ -108,6 +120,70 @@ describe('review decisions', () => {
       expect((await coreReport(b.page)).gaps[0].decision_why).toBeUndefined();
       await afterRequest(b.page, () => b.page.keyboard.press('z'));
       await rowHas(b.page, 0, 'data-why', why0);
+      expect(b.errors).toEqual([]);
+    } finally {
+      await b.close();
+    }
+  });
+
+  it('a new fill keeps the decisions whose gap is the same and says which it dropped', async () => {
+    const b = await openPage(server.url, { initScript: watchPage });
+    try {
+      await openFile(b.page, 'metres.trc', TRIAL);
+      expect(await fill(b.page, 'auto')).toMatch(/3 of 3 gaps filled$/);
+      expect(await b.page.isHidden('[data-testid=review-carry]')).toBe(true);
+      await select(b.page, 0);
+      await b.page.fill('[data-testid=gap-reason]', 'swap');
+      await afterRequest(b.page, () => b.page.click('[data-testid=gap-reject]'));
+      await select(b.page, 1);
+      await afterRequest(b.page, () => b.page.selectOption('[data-testid=gap-choose]', 'linear'));
+      await select(b.page, 2);
+      await afterRequest(b.page, () => b.page.click('[data-testid=gap-accept]'));
+      await rowHas(b.page, 2, 'data-status', 'accepted');
+      const made = await decisions(b.page);
+      expect(made).toHaveLength(3);
+
+      // other options, the same gaps: all three kept, and the core applied them again
+      await b.page.fill('[data-testid=max-expected-error]', '40');
+      const kept = await refill(b.page);
+      expect(kept).toMatchObject({ hidden: false, kept: '3', dropped: '0' });
+      expect(kept.text).toMatch(/^Kept 3 review decisions/);
+      expect(await decisions(b.page)).toEqual(made);
+      const again = await coreReport(b.page);
+      expect(again.max_expected_error_mm).toBe(40);
+      expect(again.gaps.map((g) => [g.decision, g.decision_why ?? null])).toEqual([
+        ['rejected', 'swap'],
+        ['chosen', null],
+        ['accepted', null],
+      ]);
+      expect(again.gaps[1].method).toBe('linear');
+      expect((await row(b.page, 0)).status).toBe('rejected');
+      expect((await row(b.page, 1)).method).toBe('linear');
+
+      // a single method: linear is no candidate of a spline fill, so that choice is dropped
+      await chooseMethod(b.page, 'spline');
+      const carried = await refill(b.page);
+      expect(carried).toMatchObject({ kept: '2', dropped: '1' });
+      expect(carried.text).toMatch(
+        /Kept 2 review decisions.*Dropped 1 decision: M3 1151–1180 \(choose linear: linear did not fill it this time\)/,
+      );
+      expect(await decisions(b.page)).toEqual([made[0], made[2]]);
+      await rowHas(b.page, 0, 'data-status', 'rejected');
+      await rowHas(b.page, 2, 'data-status', 'accepted');
+      expect(await row(b.page, 1)).toMatchObject({ status: 'filled', method: 'spline' });
+      expect((await coreReport(b.page)).gaps.map((g) => g.decided_by)).toEqual(['user', 'auto', 'user']);
+
+      // one undo takes back what was kept
+      await b.page.focus('[data-testid=gap-row]');
+      await afterRequest(b.page, () => b.page.keyboard.press('z'));
+      await rowHas(b.page, 0, 'data-status', 'filled');
+      await rowHas(b.page, 2, 'data-status', 'filled');
+      expect(await decisions(b.page)).toEqual([]);
+
+      // a fill with no decisions to keep says nothing
+      expect(await fill(b.page)).toMatch(/3 of 3 gaps filled$/);
+      expect(await b.page.isHidden('[data-testid=review-carry]')).toBe(true);
+      expect(await decisions(b.page)).toEqual([]);
       expect(b.errors).toEqual([]);
     } finally {
       await b.close();

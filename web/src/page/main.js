@@ -134,6 +134,7 @@ const review = new ReviewPanel(
     acceptBelow: $('accept-below'),
     reason: $('gap-reason'),
     deselect: $('gap-deselect'),
+    carry: $('review-carry'),
   },
   {
     tables,

@@ -10,8 +10,13 @@
 // session's review): the core applies it to the fill, and its reply (the
 // file, the report, the samples) is what is downloaded and drawn. Decisions
 // made while one is applied are sent once it is done, the latest list only.
-import { formatMm as mm, gapRows } from '../shared/gaps.js';
+//
+// A new fill of the same trial keeps the decisions whose gap is still the
+// same (review-carry.js) and has the core apply them again; the carry note
+// (data-kept, data-dropped) says how many were kept and which were dropped.
+import { fileFrame, formatMm as mm, gapRows } from '../shared/gaps.js';
 import { Review, reviewItems } from './review.js';
+import { carryDecisions, carryText, decidedGaps } from './review-carry.js';
 
 // What the status filter offers (data-status).
 const STATUSES = ['filled', 'not-filled', 'rejected', 'accepted', 'no-data'];
@@ -34,7 +39,7 @@ export function isTyping(el) {
 export class ReviewPanel {
   // el: {bar, selection, marker, method, status (the filters), accept,
   // reject, noData, choose, undo, redo, belowMm, acceptBelow, count,
-  // reason, deselect}; tables: the GapTables; send(decisions) -> a
+  // reason, deselect, carry}; tables: the GapTables; send(decisions) -> a
   // promise, once applied; jump(marker, frame): show that marker at that
   // frame; onSelection(gap, index): the report gap selected (null: none),
   // after every change of the selection or of the fill.
@@ -95,18 +100,49 @@ export class ReviewPanel {
       this.review.reset([]);
       this.tables.clear();
       this.el.bar.hidden = true;
+      this.showCarry(null);
       this.showSelected();
       return;
     }
     const { report, coreReport } = filled;
+    // (the decisions of the last fill of this trial, if this is a new one)
+    const previous =
+      !filled.decisions && this.view && this.view.trial === trial
+        ? decidedGaps(this.review.decisions(), (i) => this.review.item(i))
+        : [];
     this.view = { trial, report, coreReport, limitMm, isAccepted };
     this.rows = gapRows(trial, report, coreReport);
     if (!filled.decisions) {
       this.base = report.gaps;
       this.review.reset(reviewItems(this.rows, report.gaps));
+      this.carry(trial, previous);
     } else this.review.update(reviewItems(this.rows, report.gaps, this.base));
     this.el.bar.hidden = this.rows.length === 0;
     this.render();
+  }
+
+  // A new fill: the previous decisions whose gap is the same, as one undo
+  // step, sent to the core once the fill's request has ended (the session
+  // takes no review while it is busy: hence the microtask).
+  carry(trial, previous) {
+    if (!previous.length) return this.showCarry(null);
+    const r = this.review;
+    const result = carryDecisions(previous, r.items, (i, action, method) => r.can(i, action, method));
+    if (result.kept.length && r.decideMany(result.kept)) queueMicrotask(() => this.sync());
+    const frame = (f) => fileFrame(trial.frameNumbers, trial.numFrames, f);
+    this.showCarry(
+      result,
+      carryText(result, (p) => `${frame(p.start)}–${frame(p.end)}`),
+    );
+  }
+
+  showCarry(result, text = '') {
+    const { carry } = this.el;
+    if (!carry) return;
+    carry.hidden = !result;
+    carry.textContent = text;
+    carry.dataset.kept = String(result ? result.kept.length : 0);
+    carry.dataset.dropped = String(result ? result.dropped.length : 0);
   }
 
   render() {
