@@ -18,3 +18,9 @@ target_compile_definitions(gapless_bench_accuracy PRIVATE
 add_executable(gapless_bench_speed bench_speed.cpp)
 target_link_libraries(gapless_bench_speed PRIVATE gapless_internal)
 target_compile_definitions(gapless_bench_speed PRIVATE GAPLESS_DEFAULT_DATA="${GAPLESS_DEFAULT_DATA}")
+
+# Text speed: parse and write MB/s of the TRC and CSV readers and writers
+# (docs/speed.md, "Reading and writing text").
+add_executable(gapless_bench_text bench_text.cpp)
+target_link_libraries(gapless_bench_text PRIVATE gapless_internal)
+target_compile_definitions(gapless_bench_text PRIVATE GAPLESS_DEFAULT_DATA="${GAPLESS_DEFAULT_DATA}")

@@ -1,0 +1,277 @@
+// Text speed benchmark (native): how fast the TRC and CSV readers and writers
+// go, in MB/s of text, on
+//  - the paper's balance trial (federolf2013, 4300 x 37, 4.7 MB TRC);
+//  - a big trial: the CSV that `gapless_bench_speed make-case3 F.csv` writes
+//    (120 000 x 60, 184 MB), given with --big F.csv, and the same trial as a TRC
+//    (converted in memory).
+// Per file it times:
+//  parse      read_trial of the file's bytes;
+//  write      write_trial of the trial as read (every cell keeps its text);
+//  write filled  LKNE (balance) or every 7th coordinate (big) replaced by a
+//             value with no original text, as a fill leaves it;
+//  write fresh   the trial with no source text at all: every number formatted
+//             (the formatter's speed; what a C3D written as TRC or CSV costs).
+// MB/s = bytes of text (read or written) / best time. Prints the first run
+// (its buffers page-faulted in, as in a one-file CLI run; with its count of
+// page faults), the best and the
+// median of RUNS runs (default 9; 3 for the big files), a markdown table, or
+// --json.
+//
+//   gapless_bench_text [--runs N] [--big F.csv] [--only parse|write|write filled|write fresh]
+//   [--json] gapless_bench_text dump FILE
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "gapless/io.h"
+
+using namespace gapless;
+
+namespace {
+
+std::string data_dir() {
+  const char* env = std::getenv("GAPLESS_DATA");
+  return env && *env ? env : GAPLESS_DEFAULT_DATA;
+}
+
+std::string slurp_any(const std::string& path) {
+  std::string bytes;
+  if (std::FILE* in = std::fopen(path.c_str(), "rb")) {
+    char buffer[65536];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, in)) > 0;)
+      bytes.append(buffer, n);
+    std::fclose(in);
+  }
+  return bytes;
+}
+
+std::string slurp(const std::string& path) {
+  std::string bytes;
+  if (std::FILE* in = std::fopen(path.c_str(), "rb")) {
+    std::fseek(in, 0, SEEK_END);
+    bytes.resize(static_cast<size_t>(std::max(0L, std::ftell(in))));
+    std::fseek(in, 0, SEEK_SET);
+    bytes.resize(std::fread(bytes.data(), 1, bytes.size(), in));
+    std::fclose(in);
+  }
+  if (bytes.empty()) {
+    std::fprintf(stderr, "bench_text: cannot read %s (set GAPLESS_DATA)\n", path.c_str());
+    std::exit(1);
+  }
+  return bytes;
+}
+
+[[noreturn]] void die(const std::string& what) {
+  std::fprintf(stderr, "bench_text: %s\n", what.c_str());
+  std::exit(1);
+}
+
+bool g_json = false, g_first = true;
+std::string g_only;  // --only WHAT: time only the rows whose label starts so
+
+bool wanted(const char* what) { return g_only.empty() || std::string(what).rfind(g_only, 0) == 0; }
+
+long minor_faults() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+struct Timing {
+  double first_ms = 0, best_ms = 0, median_ms = 0;
+  long first_faults = 0;  // page faults of the first run
+  std::size_t bytes = 0;
+};
+
+// Times `run` (which returns the bytes it read or wrote) `runs` times.
+template <class F>
+Timing time_runs(const char* what, int runs, F run) {
+  std::vector<double> ms;
+  Timing t;
+  if (!wanted(what)) return t;
+  for (int i = 0; i < runs; ++i) {
+    const long faults = minor_faults();
+    const auto t0 = std::chrono::steady_clock::now();
+    t.bytes = run();
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (i == 0) t.first_faults = minor_faults() - faults;
+  }
+  t.first_ms = ms.front();
+  std::sort(ms.begin(), ms.end());
+  t.best_ms = ms.front();
+  t.median_ms = ms[ms.size() / 2];
+  return t;
+}
+
+void report(const char* file, const char* what, const Timing& t, int runs) {
+  if (t.bytes == 0) return;  // not run (--only)
+  const double mb = static_cast<double>(t.bytes) / 1e6;
+  const double mbs = mb / (t.best_ms / 1000.0);
+  if (g_json) {
+    std::printf(
+        "%s\n    {\"file\": \"%s\", \"what\": \"%s\", \"mb\": %.3f, \"runs\": %d, "
+        "\"firstMs\": %.3f, \"firstPageFaults\": %ld, \"bestMs\": %.3f, \"medianMs\": %.3f, "
+        "\"mbPerS\": %.1f}",
+        g_first ? "" : ",", file, what, mb, runs, t.first_ms, t.first_faults, t.best_ms,
+        t.median_ms, mbs);
+    g_first = false;
+  } else {
+    std::printf("| %s | %s | %.1f | %.2f (%ld faults) | %.2f | %.2f | %.0f | %d |\n", file, what,
+                mb, t.first_ms, t.first_faults, t.best_ms, t.median_ms, mbs, runs);
+  }
+  std::fflush(stdout);
+}
+
+// Replaces coordinates by values that have no text in the file (what a fill
+// does), `which` deciding per (frame, coordinate).
+template <class Which>
+Trial perturbed(const Trial& t, Which which) {
+  Trial out = t;
+  const std::size_t coords = out.num_markers() * 3;
+  for (std::size_t f = 0; f < out.num_frames(); ++f)
+    for (std::size_t k = 0; k < coords; ++k)
+      if (which(f, k)) {
+        double& v = out.xyz[f * coords + k];
+        if (!std::isnan(v)) v += 0.000123456789;
+      }
+  return out;
+}
+
+void bench_file(const char* name, const std::string& bytes, int runs, bool big) {
+  Result<Trial> first = read_trial(bytes);
+  if (!first) die(std::string(name) + ": " + first.error());
+  const Trial trial = std::move(*first);
+  report(name, "parse",
+         time_runs("parse", runs,
+                   [&] {
+                     Result<Trial> t = read_trial(bytes);
+                     if (!t) die(t.error());
+                     return bytes.size();
+                   }),
+         runs);
+  auto write = [&](const Trial& t) {
+    return [&] {
+      Result<std::string> out = write_trial(t);
+      if (!out) die(out.error());
+      return out->size();
+    };
+  };
+  report(name, "write", time_runs("write", runs, write(trial)), runs);
+  std::size_t lkne = trial.num_markers();
+  for (std::size_t m = 0; m < trial.num_markers(); ++m)
+    if (trial.markers[m] == "LKNE") lkne = m;
+  const std::size_t frames = trial.num_frames();
+  const Trial filled = big ? perturbed(trial, [](std::size_t, std::size_t k) { return k % 7 == 3; })
+                           : perturbed(trial, [&](std::size_t f, std::size_t k) {
+                               return k / 3 == lkne && f >= frames / 2;
+                             });
+  const char* filled_label = big ? "write filled (1/7 of cells)" : "write filled (LKNE last 50 %)";
+  report(name, filled_label, time_runs(filled_label, runs, write(filled)), runs);
+  Trial fresh = trial;
+  fresh.source = SourceInfo{};
+  fresh.source.format = trial.source.format;
+  report(name, "write fresh (all formatted)",
+         time_runs("write fresh (all formatted)", runs, write(fresh)), runs);
+}
+
+// `dump FILE`: everything read_trial gives, every double as its 64 bits, and
+// what write_trial and write_trial_as (TRC, CSV) give back, so two builds can
+// be compared exactly (bench/text-equality.sh).
+int dump(const std::string& path) {
+  const std::string bytes = slurp_any(path);
+  Result<Trial> r = read_trial(bytes);
+  if (!r) {
+    std::printf("error: %s\n", r.error().c_str());
+    return 0;
+  }
+  const Trial& t = *r;
+  auto bits = [](double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return static_cast<unsigned long long>(b);
+  };
+  std::printf("markers %zu frames %zu rate %016llx units %s\n", t.num_markers(), t.num_frames(),
+              bits(t.rate), t.units.c_str());
+  for (const std::string& m : t.markers) std::printf("marker %s\n", m.c_str());
+  for (const std::string& w : t.warnings) std::printf("warning %s\n", w.c_str());
+  const SourceInfo& s = t.source;
+  std::printf(
+      "source format %d delimiter %d decimals %d exponent %d %c missing '%s' eol %zu final %d\n",
+      static_cast<int>(s.format), s.delimiter, s.decimals, s.exponent_notation, s.exponent_char,
+      s.missing_text.c_str(), s.line_ending.size(), s.final_newline);
+  for (double v : t.frame_numbers) std::printf("f %016llx\n", bits(v));
+  for (double v : t.times) std::printf("t %016llx\n", bits(v));
+  for (double v : t.xyz) std::printf("x %016llx\n", bits(v));
+  for (const Result<std::string>& out :
+       {write_trial(t), write_trial_as(t, Format::Trc), write_trial_as(t, Format::Csv)}) {
+    if (!out) {
+      std::printf("write error: %s\n", out.error().c_str());
+      continue;
+    }
+    std::printf("written %zu bytes\n", out->size());
+    std::fwrite(out->data(), 1, out->size(), stdout);
+    std::printf("\nend of written\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "dump") return dump(argv[2]);
+#ifdef __GLIBC__
+  // The heap policy of the CLI (cli/main.cpp): freed large blocks stay in the
+  // heap, so runs after the first do not page-fault their buffers in again.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+#endif
+  int runs = 9;
+  std::string big;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") {
+      g_json = true;
+    } else if (a == "--runs" && i + 1 < argc) {
+      runs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--big" && i + 1 < argc) {
+      big = argv[++i];
+    } else if (a == "--only" && i + 1 < argc) {
+      g_only = argv[++i];
+    } else {
+      std::fprintf(stderr,
+                   "usage: gapless_bench_text [--runs N] [--big F.csv] [--only WHAT] [--json]\n");
+      return 2;
+    }
+  }
+  if (g_json)
+    std::printf("{\n  \"rows\": [");
+  else
+    std::printf(
+        "| file | what | MB | first ms | best ms | median ms | MB/s (best) | runs |\n"
+        "|---|---|---|---|---|---|---|---|\n");
+  bench_file("balance.trc",
+             slurp(data_dir() + "/federolf2013/OneLegBalancing_18seconds_noGaps.trc"), runs, false);
+  if (!big.empty()) {
+    const int big_runs = std::max(1, std::min(runs, 3));
+    const std::string csv = slurp(big);
+    bench_file("big.csv", csv, big_runs, true);
+    Result<Trial> t = read_trial(csv);
+    if (!t) die(t.error());
+    Result<std::string> trc = write_trial_as(*t, Format::Trc);
+    if (!trc) die(trc.error());
+    bench_file("big.trc", *trc, big_runs, true);
+  }
+  if (g_json) std::printf("\n  ]\n}\n");
+  return 0;
+}
