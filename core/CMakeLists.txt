@@ -12,9 +12,29 @@ file(GLOB GAPLESS_IO_SOURCES CONFIGURE_DEPENDS ${GAPLESS_CORE}/src/io/*.cpp)
 file(GLOB GAPLESS_FILL_SOURCES CONFIGURE_DEPENDS ${GAPLESS_CORE}/src/fill/*.cpp)
 file(GLOB GAPLESS_BASE_SOURCES CONFIGURE_DEPENDS ${GAPLESS_CORE}/src/*.cpp)
 
+# fast_float (Debian's libfast-float-dev, header-only) reads numbers, in the
+# native and the wasm build. Under Emscripten /usr/include is not searched,
+# and must not be (it holds glibc's headers): the build tree gets a folder
+# holding only a link to /usr/include/fast_float.
+if(EMSCRIPTEN)
+  set(GAPLESS_FAST_FLOAT_DIR /usr/include/fast_float)
+  set(GAPLESS_FAST_FLOAT_INCLUDE ${CMAKE_BINARY_DIR}/fast_float_include)
+  file(MAKE_DIRECTORY ${GAPLESS_FAST_FLOAT_INCLUDE})
+  file(CREATE_LINK ${GAPLESS_FAST_FLOAT_DIR} ${GAPLESS_FAST_FLOAT_INCLUDE}/fast_float SYMBOLIC)
+else()
+  find_path(GAPLESS_FAST_FLOAT_INCLUDE fast_float/fast_float.h)
+  set(GAPLESS_FAST_FLOAT_DIR ${GAPLESS_FAST_FLOAT_INCLUDE}/fast_float)
+endif()
+if(NOT EXISTS ${GAPLESS_FAST_FLOAT_DIR}/fast_float.h)
+  message(FATAL_ERROR "fast_float not found: apt-get install libfast-float-dev (bash scripts/setup.sh)")
+endif()
+
 function(gapless_core_part target folder)
   target_include_directories(${target} PRIVATE ${GAPLESS_CORE}/include ${GAPLESS_CORE}/src
                                                ${folder})
+  if(EMSCRIPTEN)
+    target_include_directories(${target} SYSTEM PRIVATE ${GAPLESS_FAST_FLOAT_INCLUDE})
+  endif()
   target_link_libraries(${target} PRIVATE Eigen3::Eigen)
   # errno is never read: lets the compiler vectorise sqrt in the distance loops.
   target_compile_options(${target} PRIVATE -fno-math-errno)
@@ -41,7 +61,8 @@ if(EMSCRIPTEN)
   # planning and scoring, the dispatcher) runs once per gap: optimised for
   # size they keep the module inside its 600 KB budget. The per-cell loops
   # (text_util.cpp) and the numerical work (pca_fill, donor_fill,
-  # gram_cache, Eigen) stay at -O3.
+  # gram_cache, Eigen) stay at -O3, as do format_number.cpp's formatters
+  # (every filled cell).
   set(GAPLESS_SIZE_SOURCES)
   foreach(f c3d_reader c3d_writer csv_layout csv_reader csv_writer motive_reader motive_writer
             qualisys_reader qualisys_writer trc_reader trc_writer read_trial reader_util)
@@ -50,7 +71,7 @@ if(EMSCRIPTEN)
   foreach(f auto fill_checks validate fill methods review)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/fill/${f}.cpp)
   endforeach()
-  foreach(f evaluate options report json format_number)
+  foreach(f evaluate options report json)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/${f}.cpp)
   endforeach()
   set_source_files_properties(${GAPLESS_SIZE_SOURCES} DIRECTORY ${GAPLESS_CORE}

@@ -1,5 +1,7 @@
 #include "text_util.h"
 
+#include <fast_float/fast_float.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -90,99 +92,45 @@ bool iequals(std::string_view a, std::string_view b) {
 
 namespace {
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-// Clinger's fast path: a decimal of at most 15 significant digits whose
-// power of ten is within 10^+-22 is one exact integer times (or divided by)
-// one exact power of ten, so a single IEEE operation gives the correctly
-// rounded double: the same bits strtod and from_chars give. Covers what
-// motion-capture files hold ("123.456", "-0.5", "1.25e-3"); returns false
-// for anything else, which then takes the general path. (Emscripten's strtod
-// works in 128-bit software floating point and made reading a trial 10x
-// slower in wasm than natively.)
-bool parse_fast(std::string_view s, double* value) {
-  std::size_t i = 0;
-  const bool negative = s[0] == '-';
-  if (negative) ++i;
-  std::uint64_t mantissa = 0;
-  int digits = 0, exponent = 0;
-  bool any = false;
-  for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i) {
-    any = true;
-    if (mantissa == 0 && s[i] == '0') continue;  // leading zeros are not significant
-    if (++digits > 15) return false;
-    mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
-  }
-  if (i < s.size() && s[i] == '.') {
-    for (++i; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i) {
-      any = true;
-      --exponent;
-      if (mantissa == 0 && s[i] == '0') continue;
-      if (++digits > 15) return false;
-      mantissa = mantissa * 10 + static_cast<unsigned>(s[i] - '0');
-    }
-  }
-  if (!any) return false;
-  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
-    ++i;
-    bool eneg = false;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) eneg = s[i++] == '-';
-    if (i == s.size()) return false;
-    int e = 0;
-    for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i) {
-      if (e > 1000) return false;
-      e = e * 10 + (s[i] - '0');
-    }
-    exponent += eneg ? -e : e;
-  }
-  if (i != s.size()) return false;
-  double v = static_cast<double>(mantissa);  // exact: < 10^15 < 2^53
-  if (mantissa != 0) {
-    if (exponent < -22 || exponent > 22) return false;
-    v = exponent < 0 ? v / kPow10[-exponent] : v * kPow10[exponent];
-  }
-  *value = negative ? -v : v;
-  return true;
+// A digit 1-9 before the exponent: the text names a number that is not zero.
+bool nonzero_significand(const char* p, const char* end) {
+  for (; p != end && *p != 'e' && *p != 'E'; ++p)
+    if (*p >= '1' && *p <= '9') return true;
+  return false;
 }
 
 }  // namespace
 
 bool parse_number(std::string_view s, double* value) {
   if (s.empty()) return false;
-  if (s.front() != '+' && parse_fast(s, value)) return true;
   // from_chars rejects a leading '+', which some exporters write.
-  if (s.front() == '+') s.remove_prefix(1);
-  if (s.empty() || s.front() == '+') return false;
-#if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), *value);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*value);
-#else
-  // strtod also reads hex, "inf" and "nan"; only decimal numbers are accepted.
-  for (char c : s) {
-    const bool ok =
-        (c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e' || c == 'E' || c == '+';
-    if (!ok) return false;
+  if (s.front() == '+') {
+    s.remove_prefix(1);
+    if (s.empty() || s.front() == '+') return false;
   }
-  // Emscripten's libc++ has no floating-point from_chars; strtod needs a
-  // NUL-terminated copy. Cells are short, so a stack buffer covers them.
-  char buffer[64];
-  std::string heap;
-  const char* begin = buffer;
-  if (s.size() < sizeof buffer) {
-    std::memcpy(buffer, s.data(), s.size());
-    buffer[s.size()] = '\0';
-  } else {
-    heap.assign(s);
-    begin = heap.c_str();
-  }
-  char* end = nullptr;
-  *value = std::strtod(begin, &end);
-  return end == begin + s.size() && std::isfinite(*value);
-#endif
+  const char* const begin = s.data();
+  const char* const end = begin + s.size();
+  int decimals = 0;
+  char exponent_char = 0;
+  if (scan_plain_number(begin, end, value, &decimals, &exponent_char) == end) return true;
+  // The general case (more digits, large exponents), correctly rounded by
+  // fast_float, the algorithm of libstdc++'s from_chars; the same in wasm,
+  // where libc++ has no floating-point from_chars. libstdc++ also reports a
+  // result that overflows, or underflows to zero, as out of range.
+  double v = 0;
+  const auto r = fast_float::from_chars(begin, end, v);
+  if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v)) return false;
+  if (v == 0 && nonzero_significand(begin, end)) return false;
+  *value = v;
+  return true;
 }
 
 CellKind parse_cell(std::string_view cell, double* value) {
+  int decimals = 0;
+  char exponent_char = 0;
+  const char* end = cell.data() + cell.size();
+  if (!cell.empty() && scan_plain_number(cell.data(), end, value, &decimals, &exponent_char) == end)
+    return CellKind::Number;
   cell = trim(cell);
   if (cell.empty()) {
     *value = std::nan("");
@@ -320,48 +268,15 @@ int DecimalStats::decimals() const {
 }
 
 std::string format_fixed(double value, int decimals) {
-  // Exactly what printf("%.*f") writes (the decimal expansion of the double,
-  // rounded half to even), without printf where the integer arithmetic
-  // suffices: |value| * 10^decimals < 2^52. n is the integer part of
-  // value * 10^d, settled with fma, whose single rounding never changes the
-  // sign of value * 10^d - k: so every comparison below is exact.
-  // (Emscripten's printf formats in software long double: 10x slower.)
-  if (std::isfinite(value) && decimals >= 0 && decimals <= 22) {
-    const double p = kPow10[decimals];
-    const double a = std::fabs(value);
-    if (a * p < 4503599627370496.0) {  // 2^52
-      double n = std::floor(a * p);
-      while (std::fma(a, p, -(n + 1)) >= 0) n += 1;
-      while (n > 0 && std::fma(a, p, -n) < 0) n -= 1;
-      const double half = std::fma(a, p, -(n + 0.5));
-      if (half > 0 || (half == 0 && std::fmod(n, 2.0) != 0)) n += 1;
-      char digits[32];
-      int len = 0;
-      auto k = static_cast<std::uint64_t>(n);
-      do {
-        digits[len++] = static_cast<char>('0' + k % 10);
-        k /= 10;
-      } while (k > 0);
-      while (len <= decimals) digits[len++] = '0';  // at least one digit before the point
-      std::string out;
-      out.reserve(static_cast<std::size_t>(len) + 2);
-      if (std::signbit(value)) out += '-';
-      for (int i = len - 1; i >= 0; --i) {
-        out += digits[i];
-        if (i == decimals && decimals > 0) out += '.';
-      }
-      return out;
-    }
-  }
-  char buffer[400];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
+  std::string out;
+  append_fixed(out, value, decimals);
+  return out;
 }
 
 std::string format_exponent(double value, int decimals, char exponent_char) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, exponent_char == 'e' ? "%.*e" : "%.*E", decimals, value);
-  return buffer;
+  std::string out;
+  append_exponent(out, value, decimals, exponent_char);
+  return out;
 }
 
 bool same_bits(double a, double b) {
