@@ -15,6 +15,7 @@
 #include "csv_layout.h"
 #include "gapless/io.h"
 #include "reader_util.h"
+#include "row_reader.h"
 #include "text_util.h"
 
 namespace gapless {
@@ -61,7 +62,6 @@ Result<Trial> read_csv(std::string_view bytes) {
   source.final_newline = split.final_newline;
 
   // Data: from the first numeric row to the first blank line.
-  std::vector<std::string_view> cells;
   std::size_t data_end = layout.data_begin;
   std::size_t widest = 0, widest_line = 0;
   while (data_end < lines.size() && !text::is_blank(lines[data_end], delimiter)) {
@@ -111,41 +111,17 @@ Result<Trial> read_csv(std::string_view bytes) {
   source.rows.reserve(frames);
   text::DecimalStats stats;
   reader::MissingSpelling missing;
+  const rows::RowLayout row_layout =
+      rows::make_row_layout(layout.frame_column, layout.time_column, false, markers * 3,
+                            layout.first_coord_column, layout.coord_columns);
+  std::string error;
   for (std::size_t r = 0; r < frames; ++r) {
     const std::size_t i = layout.data_begin + r;
-    text::split_cells(lines[i], delimiter, cells);
-    double value = 0;
-    if (layout.frame_column >= 0) {
-      const std::size_t c = static_cast<std::size_t>(layout.frame_column);
-      const std::string_view cell = c < cells.size() ? cells[c] : std::string_view();
-      if (!text::parse_number(text::trim(cell), &value))
-        return make_error(text::cell_error(i + 1, c + 1, cell, "is not a frame number"));
-      trial.frame_numbers[r] = value;
-    } else {
-      trial.frame_numbers[r] = static_cast<double>(r + 1);
-    }
-    if (layout.time_column >= 0) {
-      const std::size_t c = static_cast<std::size_t>(layout.time_column);
-      const std::string_view cell = c < cells.size() ? cells[c] : std::string_view();
-      if (text::parse_cell(cell, &value) == CellKind::Invalid)
-        return make_error(text::cell_error(i + 1, c + 1, cell, "is not a time"));
-      trial.times[r] = value;
-    }
-    double* row = trial.xyz.data() + r * markers * 3;
-    for (std::size_t k = 0; k < markers * 3; ++k) {
-      const std::size_t c = layout.coord_columns.empty()
-                                ? first + k
-                                : static_cast<std::size_t>(layout.coord_columns[k]);
-      if (c >= cells.size()) break;  // a short row: the rest stays missing
-      const CellKind kind = text::parse_cell(cells[c], &row[k]);
-      if (kind == CellKind::Invalid)
-        return make_error(text::coordinate_error(i + 1, c + 1, cells[c]));
-      if (kind == CellKind::Number) {
-        stats.add(cells[c]);
-      } else {
-        missing.add(cells[c]);
-      }
-    }
+    double* time = layout.time_column >= 0 ? &trial.times[r] : nullptr;
+    if (!rows::read_row(lines[i], i + 1, delimiter, row_layout, &trial.frame_numbers[r], time,
+                        trial.xyz.data() + r * markers * 3, stats, missing, &error))
+      return make_error(error);
+    if (layout.frame_column < 0) trial.frame_numbers[r] = static_cast<double>(r + 1);
     source.rows.emplace_back(lines[i]);
   }
 

@@ -15,6 +15,7 @@ namespace gapless::reader {
 class MissingSpelling {
  public:
   void add(std::string_view cell);
+  void add_empty() { ++empty_; }
   std::string most_common() const { return other_ > empty_ ? spelling_ : std::string(); }
 
  private:

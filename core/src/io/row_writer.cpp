@@ -33,8 +33,11 @@ NumberFormat::NumberFormat(const Trial& trial)
 }
 
 void NumberFormat::append(std::string& out, double value) const {
-  out += exponent_ ? text::format_exponent(value, decimals_, exponent_char_)
-                   : text::format_fixed(value, decimals_);
+  if (exponent_) {
+    text::append_exponent(out, value, decimals_, exponent_char_);
+  } else {
+    text::append_fixed(out, value, decimals_);
+  }
 }
 
 void append_lines(std::string& out, const std::vector<std::string>& lines, std::string_view eol) {
@@ -140,36 +143,110 @@ void append_coordinate(std::string& out, const double value, const SourceInfo& s
 
 }  // namespace
 
+namespace {
+
+// True when append_label would write `original` itself.
+bool label_unchanged(double value, std::string_view original) {
+  double parsed = 0;
+  const std::string_view t = text::trim(original);
+  const bool number = text::parse_number(t, &parsed);
+  return (number && text::same_bits(parsed, value)) || (!number && std::isnan(value) && t.empty());
+}
+
+const char* cell_end(const char* p, const char* end, char delimiter) {
+  while (p != end && *p != delimiter) ++p;
+  return p;
+}
+
+}  // namespace
+
+// The source line is copied in runs: only the cells whose text changes are
+// rewritten, each by the rules above, and the cells in between (delimiters
+// included) are copied as they are. The common cells are settled inline: a
+// plain number (text::scan_plain_number) that reads as the value it had, and
+// an empty cell still missing; any other coordinate cell takes
+// append_coordinate, as every cell once did.
 void append_source_row(std::string& out, const Trial& trial, std::size_t frame,
                        const NumberFormat& format, std::string_view missing,
                        std::vector<std::string_view>& cells) {
   const SourceInfo& s = trial.source;
-  text::split_cells(s.rows[frame], s.delimiter, cells);
+  const std::string& row = s.rows[frame];
+  const char delimiter = s.delimiter;
+  const char* const begin = row.data();
+  const char* const end = begin + row.size();
   const std::size_t coords = trial.num_markers() * 3;
   const double* xyz = trial.xyz.data() + frame * coords;
+  const bool with_time = !trial.times.empty();
+  bool split = false;  // `cells` holds the row's cells (split only when a rule needs them)
+  auto split_row = [&] {
+    if (!split) text::split_cells(row, delimiter, cells);
+    split = true;
+  };
+  const char* run = begin;  // start of the text not copied yet
+  const char* p = begin;
+  std::size_t k = 0;  // next coordinate; their columns ascend
+  std::size_t c = 0;
+  for (;; ++c) {
+    while (k < coords && coord_column(s, k) < c) ++k;
+    const char* e = nullptr;
+    bool kept = true;
+    if (static_cast<int>(c) == s.frame_column ||
+        (static_cast<int>(c) == s.time_column && with_time)) {
+      e = cell_end(p, end, delimiter);
+      const double value =
+          static_cast<int>(c) == s.frame_column ? trial.frame_numbers[frame] : trial.times[frame];
+      const std::string_view original(p, static_cast<std::size_t>(e - p));
+      if (!label_unchanged(value, original)) {
+        out.append(run, static_cast<std::size_t>(p - run));
+        append_label(out, value, original, true, false);
+        run = e;
+      }
+    } else if (k < coords && coord_column(s, k) == c) {
+      double parsed = 0;
+      int decimals = 0;
+      char exponent_char = 0;
+      const char* stop = text::scan_plain_number(p, end, &parsed, &decimals, &exponent_char);
+      if (stop != nullptr && (stop == end || *stop == delimiter)) {
+        e = stop;
+        kept = text::same_bits(parsed, xyz[k]);
+      } else {
+        e = cell_end(p, end, delimiter);
+        kept = e == p && std::isnan(xyz[k]);  // empty and still missing
+      }
+      if (!kept) {
+        split_row();
+        out.append(run, static_cast<std::size_t>(p - run));
+        append_coordinate(out, xyz[k], s, cells, k, true, format, missing);
+        run = e;
+      }
+    } else {
+      e = cell_end(p, end, delimiter);
+    }
+    if (e == end) break;
+    p = e + 1;
+  }
+  out.append(run, static_cast<std::size_t>(end - run));
   // A short (ragged) row stays short unless a value was filled past its end.
-  std::size_t width = cells.size();
-  for (std::size_t k = coords; k-- > 0;) {
-    if (coord_column(s, k) < width) break;
-    if (!std::isnan(xyz[k])) {
-      width = coord_column(s, k) + 1;
+  const std::size_t cell_count = c + 1;
+  std::size_t width = cell_count;
+  for (std::size_t j = coords; j-- > 0;) {
+    if (coord_column(s, j) < width) break;
+    if (!std::isnan(xyz[j])) {
+      width = coord_column(s, j) + 1;
       break;
     }
   }
-  std::size_t k = 0;  // next coordinate; their columns ascend
-  for (std::size_t c = 0; c < width; ++c) {
+  if (width == cell_count) return;
+  split_row();
+  for (c = cell_count; c < width; ++c) {
     while (k < coords && coord_column(s, k) < c) ++k;
-    if (c > 0) out += s.delimiter;
-    const bool have = c < cells.size();
-    const std::string_view original = have ? cells[c] : std::string_view();
+    out += delimiter;
     if (static_cast<int>(c) == s.frame_column) {
-      append_label(out, trial.frame_numbers[frame], original, have, false);
-    } else if (static_cast<int>(c) == s.time_column && !trial.times.empty()) {
-      append_label(out, trial.times[frame], original, have, false);
+      append_label(out, trial.frame_numbers[frame], {}, false, false);
+    } else if (static_cast<int>(c) == s.time_column && with_time) {
+      append_label(out, trial.times[frame], {}, false, false);
     } else if (k < coords && coord_column(s, k) == c) {
       append_coordinate(out, xyz[k], s, cells, k, true, format, missing);
-    } else {
-      out += original;
     }
   }
 }

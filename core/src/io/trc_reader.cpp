@@ -9,6 +9,7 @@
 
 #include "gapless/io.h"
 #include "reader_util.h"
+#include "row_reader.h"
 #include "text_util.h"
 
 namespace gapless {
@@ -223,29 +224,14 @@ Result<Trial> read_trc(std::string_view bytes, const ReadOptions& options) {
   source.rows.reserve(frames);
   text::DecimalStats stats;
   reader::MissingSpelling missing;
+  const rows::RowLayout layout = rows::make_row_layout(0, 1, true, markers * 3, 2, {});
+  std::string error;
   for (std::size_t r = 0; r < frames; ++r) {
     const std::size_t i = row_lines[r];
-    text::split_cells(lines[i], delimiter, cells);
-    double value = 0;
-    if (!text::parse_number(text::trim(cells[0]), &value))
-      return make_error(text::cell_error(i + 1, 1, cells[0], "is not a frame number"));
-    trial.frame_numbers[r] = value;
-    if (cells.size() < 2 || text::parse_cell(cells[1], &value) == CellKind::Invalid)
-      return make_error(
-          text::cell_error(i + 1, 2, cells.size() < 2 ? "" : cells[1], "is not a time"));
-    trial.times[r] = value;
-    double* row = trial.xyz.data() + r * markers * 3;
-    const std::size_t n = std::min(cells.size(), 2 + markers * 3);
-    for (std::size_t c = 2; c < n; ++c) {
-      const CellKind kind = text::parse_cell(cells[c], &row[c - 2]);
-      if (kind == CellKind::Invalid)
-        return make_error(text::coordinate_error(i + 1, c + 1, cells[c]));
-      if (kind == CellKind::Number) {
-        stats.add(cells[c]);
-      } else {
-        missing.add(cells[c]);
-      }
-    }
+    if (!rows::read_row(lines[i], i + 1, delimiter, layout, &trial.frame_numbers[r],
+                        &trial.times[r], trial.xyz.data() + r * markers * 3, stats, missing,
+                        &error))
+      return make_error(error);
     source.rows.emplace_back(lines[i]);
   }
 
