@@ -173,6 +173,76 @@ TEST(AutoTrust, AHopelessGapStaysAGapAboveTheLimitAndItsFillIsHeld) {
   EXPECT_TRUE(std::isfinite(pr->gaps[0].expected_mean));
 }
 
+TEST(AutoTrust, SimulatedGapsLearnFromAsManyFramesAsTheRealFill) {
+  // Marker 3 is measured in 40 frames at each end of a 300-frame trial. Its
+  // simulated gaps (38 frames, one in each measured run) punched at once
+  // would leave 4 frames to learn from, fewer than the PCA takes, and pca,
+  // local and blend would have no estimate although the real fill learns
+  // from 80. Scored one group at a time, each learns from 42.
+  Trial t = synthetic_trial(300, 12, 11);
+  punch(t, 3, 40, 259);
+  FillOptions o;
+  o.method = Method::Auto;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->gaps.size(), 1u);
+  const GapResult& g = r->gaps[0];
+  for (Method m : {Method::Pca, Method::Local, Method::Blend}) {
+    const MethodScore* s = score(g, m);
+    ASSERT_NE(s, nullptr) << method_name(m);
+    EXPECT_GT(s->simulated, 0) << method_name(m) << ": " << s->note;
+  }
+}
+
+TEST(AutoTrust, AFillOutsideTheMeasuredRangeIsNotVouchedForBySimulatedGaps) {
+  // Marker 0 stands still (a marker on the floor). The body it is recorded
+  // with stays in place (but for its sway) while the marker is measured, then
+  // walks 2 m on while it is missing, from frame 500 on. Simulated gaps lie
+  // in the first 500 frames, where the models are nearly exact; a model that
+  // carries the marker along with the walk is metres off. Its expectation
+  // must say so: raised by the excursion outside the measured range, with
+  // the reason, and auto does not write it under the limit.
+  Trial t = synthetic_trial(800, 12, 5);
+  for (int f = 0; f < 800; ++f)
+    for (int m = 1; m < 12; ++m)
+      for (int a = 0; a < 3; ++a)  // no slow drift, the walk from frame 500 on
+        t.at(f, m, a) += -20.0 * f / t.rate + (a == 0 && f > 500 ? 2000.0 * (f - 500) / 300 : 0.0);
+  for (int f = 0; f < 800; ++f)
+    for (int a = 0; a < 3; ++a) t.at(f, 0, a) = (a == 2 ? 20.0 : 0.0) + 0.05 * std::sin(f * 0.37 + a);
+  punch(t, 0, 500, 799);
+  const Trial gapped = t;
+  FillOptions o;
+  o.method = Method::Auto;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  const GapResult& g = r->gaps[0];
+  for (int f = 500; f < 800 && g.filled; ++f) {
+    const double d = std::hypot(t.at(f, 0, 0), t.at(f, 0, 1), t.at(f, 0, 2) - 20.0);
+    ASSERT_LT(d, 25.0) << "a fill written by auto is within its limit of the truth, frame " << f;
+  }
+  // The user asked for pca alone: it fills, and its expectation is the one
+  // auto would state for it, with the reason.
+  Trial single = gapped;
+  FillOptions po;
+  po.method = Method::Pca;
+  po.validate = true;
+  Result<FillReport> pr = fill(single, po);
+  ASSERT_TRUE(pr.ok());
+  const GapResult& pg = pr->gaps[0];
+  ASSERT_TRUE(pg.filled) << pg.reason;
+  double actual = 0;
+  for (int f = 500; f < 800; ++f)
+    actual += std::hypot(single.at(f, 0, 0), single.at(f, 0, 1), single.at(f, 0, 2) - 20.0) / 300;
+  ASSERT_GT(actual, 200.0) << "the model carries the still marker along";
+  // At least a tenth of the excursion (here nearly all of the error), where
+  // the simulated gaps alone expected a few mm.
+  EXPECT_GT(pg.expected_mean, 0.09 * actual);
+  bool said = false;
+  for (const std::string& w : pg.warnings) said |= w.find("expected error raised to") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_FALSE(g.filled) << "auto wrote " << method_name(g.method);
+}
+
 TEST(AutoTrust, TheLimitMustBePositive) {
   Trial t = synthetic_trial(100, 6);
   punch(t, 0, 10, 20);

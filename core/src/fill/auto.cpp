@@ -41,6 +41,8 @@ struct Candidate {
   double expected_max = kNaN;
   double disagreement = kNaN;  // median distance to the others beyond their own error
   bool off_body = false;
+  double excess = 0;  // mean distance outside the measured range widened by one range
+  bool ranged = false;  // the expectation was raised for leaving the measured range
   bool proxied = false;  // the expectation comes from neighbours over the same frames
   bool filled() const { return why.empty(); }
   bool estimated() const { return std::isfinite(expected); }
@@ -98,6 +100,11 @@ void cross_check(std::vector<Candidate>& cs) {
       c.expected = c.disagreement;
     }
   }
+}
+
+void range_penalty(std::vector<Candidate>& cs) {
+  for (Candidate& c : cs)
+    if (c.estimated()) c.ranged = raise_for_range(c.excess, &c.expected, &c.expected_max);
 }
 
 // Interpolation sees only the marker's own samples at the gap's borders, so
@@ -211,6 +218,10 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
 
   FillReport report;
   BodyReachCache reach_cache;
+  std::vector<int> gapped;
+  for (const Gap& g : gaps)
+    if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
+  const FillChecks checks = fill_checks(original, gapped);
   for (size_t i = 0; i < gaps.size(); ++i) {
     const Gap& gap = gaps[i];
     std::vector<Candidate> cs;
@@ -254,6 +265,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       if (c.filled()) {
         copy_in(scratch, gap, c.xyz);
         c.off_body = leaves_body(body, c.xyz);
+        c.excess = range_excess(checks, gap.marker, c.xyz);
       }
       cs.push_back(std::move(c));
     }
@@ -261,6 +273,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     for (int f = gap.start; f <= gap.end; ++f)
       for (int a = 0; a < 3; ++a) scratch.at(f, gap.marker, a) = kNaN;
     cross_check(cs);
+    range_penalty(cs);
 
     GapResult r;
     r.gap = gap;
@@ -317,6 +330,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
           "expected error from the nearest markers interpolated over the same "
           "frames (" +
           mm_text(best.expected, mm) + " mm)");
+    if (best.ranged) r.warnings.push_back(range_raise_warning(best.expected, best.excess, mm));
     if (best.score.extrapolated)
       r.warnings.push_back(extrapolation_warning(best.score, gap.length()));
     if (std::isfinite(best.disagreement) && best.disagreement >= best.expected &&

@@ -133,8 +133,14 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
     GapResult& r = report.gaps[i];
     if (!scores.empty()) {
       r.expected = scores[i];
-      for (const MethodScore& s : r.expected)
+      for (MethodScore& s : r.expected)
         if (s.method == r.method && s.simulated > 0 && r.filled) {
+          std::vector<double> xyz;
+          for (int f = r.gap.start; f <= r.gap.end; ++f)
+            for (int a = 0; a < 3; ++a) xyz.push_back(trial.at(f, r.gap.marker, a));
+          const double excess = range_excess(checks, r.gap.marker, xyz);
+          if (raise_for_range(excess, &s.mean_error, &s.max_error))
+            r.warnings.push_back(range_raise_warning(s.mean_error, excess, mm_per_unit(trial.units)));
           r.expected_mean = s.mean_error;
           r.expected_max = s.max_error;
           if (s.extrapolated)

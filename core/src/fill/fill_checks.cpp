@@ -107,15 +107,55 @@ void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* j
   if (!gap.at_end) *jump_end = step(gap.end, gap.end + 1);
 }
 
-bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap) {
-  const int m = gap.marker;
-  for (int f = gap.start; f <= gap.end; ++f)
+bool leaves_range(const FillChecks& c, int m, const std::vector<double>& xyz) {
+  for (size_t i = 0; i < xyz.size(); ++i) {
+    const int a = static_cast<int>(i % 3);
+    const double lo = c.lo[m * 3 + a], hi = c.hi[m * 3 + a];
+    const double rom = hi - lo, v = xyz[i];
+    if (std::isfinite(rom) && (v < lo - rom || v > hi + rom)) return true;
+  }
+  return false;
+}
+
+double range_excess(const FillChecks& c, int m, const std::vector<double>& xyz) {
+  const size_t n = xyz.size() / 3;
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double e2 = 0;
     for (int a = 0; a < 3; ++a) {
       const double lo = c.lo[m * 3 + a], hi = c.hi[m * 3 + a];
-      const double rom = hi - lo, v = t.at(f, m, a);
-      if (std::isfinite(rom) && (v < lo - rom || v > hi + rom)) return true;
+      const double rom = hi - lo, v = xyz[i * 3 + a];
+      if (!std::isfinite(rom)) return 0.0;
+      const double out = v < lo - rom ? lo - rom - v : v > hi + rom ? v - hi - rom : 0.0;
+      e2 += out * out;
     }
-  return false;
+    sum += std::sqrt(e2);
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+bool raise_for_range(double excess, double* mean, double* max) {
+  const double floor = kRangeShare * excess;
+  // Compared at float precision, as auto ranks: rounding must not decide.
+  if (!(std::isfinite(*mean) && static_cast<float>(floor) > static_cast<float>(*mean)))
+    return false;
+  *max = *mean > 0 ? *max * floor / *mean : std::max(*max, floor);
+  *mean = floor;
+  return true;
+}
+
+std::string range_raise_warning(double expected, double excess, double mm_per_unit) {
+  return "expected error raised to " + mm_text(expected * mm_per_unit) +
+         " mm: the fill lies on average " + mm_text(excess * mm_per_unit) +
+         " mm outside the measured range widened by one range of motion, where no simulated "
+         "gap can check it";
+}
+
+bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap) {
+  std::vector<double> xyz;
+  for (int f = gap.start; f <= gap.end; ++f)
+    for (int a = 0; a < 3; ++a) xyz.push_back(t.at(f, gap.marker, a));
+  return leaves_range(c, gap.marker, xyz);
 }
 
 BodyCheck body_check(const Trial& t, const Gap& gap, double mm_per_unit,

@@ -43,6 +43,24 @@ void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* j
 // Whether a filled sample of `gap` in `t` lies farther than one range of
 // motion outside the marker's measured range, on some axis.
 bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap);
+// The same for a fill of marker `m` given as x, y, z per frame.
+bool leaves_range(const FillChecks& c, int m, const std::vector<double>& xyz);
+// How far such a fill lies outside that box (the measured range widened by
+// one range of motion on each side): the mean over its samples of the
+// distance to the box, 0 inside it (file units).
+double range_excess(const FillChecks& c, int m, const std::vector<double>& xyz);
+
+// Every simulated gap lies inside the marker's measured range, so validation
+// says nothing about a fill that leaves it: either the marker went where it
+// never went while measured (a runner leaving the volume), or the model
+// extrapolates (a static marker carried along with the body, metres off).
+// Such a fill is expected to be off by at least kRangeShare of its mean
+// excursion outside that box. Raises *mean (and *max with it) to that floor;
+// returns whether it did. Auto and the single methods apply the same rule.
+constexpr double kRangeShare = 0.1;
+bool raise_for_range(double excess, double* mean, double* max);
+// The warning for a raised expectation (values in file units).
+std::string range_raise_warning(double expected, double excess, double mm_per_unit);
 
 // Whether a fill of `gap` (gap.length() * 3 values) lies off the body:
 // in some frame farther from the centroid of the markers measured throughout

@@ -131,15 +131,26 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
   // Seeded by the marker's name, not its index, so positions do not depend
   // on the marker order in the file.
   std::mt19937 rng(opt.seed * 7919u + name_hash(trial.markers[m]));
-  std::vector<char> taken(frames, 0);
+  // Frames taken by simulated gaps, apart for the edge gaps' (one-sided) and
+  // the interior gaps' (two-sided): the two kinds are scored in separate
+  // groups, so they may overlap, and the edge gaps do not take the room the
+  // interior ones need.
+  std::vector<char> taken_edge(frames, 0), taken_inner(frames, 0);
   const int per_gap = real.size() * opt.validation_positions <= kMaxSimulatedPerMarker
                           ? opt.validation_positions
                           : 1;
   SimPlan plan;
-  // Longer real gaps first: they are the hardest to place.
+  // Longer real gaps first: they are the hardest to place. Edge gaps (at
+  // most two per marker) get one simulated gap before all others, below, and
+  // their further ones after the interior gaps': an edge gap's simulated
+  // gaps are one-sided, so they cannot stand for an interior gap, nor
+  // interior ones for it.
   std::vector<size_t> order = real;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return gaps[a].length() > gaps[b].length(); });
+  auto edge_gap = [&](size_t i) { return gaps[i].at_start != gaps[i].at_end; };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (edge_gap(a) != edge_gap(b)) return edge_gap(b);
+    return gaps[a].length() > gaps[b].length();
+  });
   // An edge gap's first simulated gap lies right beside it, on its measured
   // side, and is an edge gap too (one-sided for every method): the frames
   // nearest the trial's end are the situation the real fill faces, which
@@ -152,8 +163,8 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
     const int lo = real.at_end ? first - 1 : first, hi = real.at_end ? last : last + 1;
     if (lo < 0 || hi >= frames) return false;
     for (int f = lo; f <= hi; ++f)
-      if (trial.missing(f, m) || taken[f]) return false;
-    for (int f = lo; f <= hi; ++f) taken[f] = 1;
+      if (trial.missing(f, m) || taken_edge[f]) return false;
+    for (int f = lo; f <= hi; ++f) taken_edge[f] = 1;
     g->marker = m;
     g->start = first;
     g->end = last;
@@ -161,30 +172,55 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
     g->at_end = real.at_end;
     return true;
   };
-  auto place = [&](size_t i, int length) {
-    for (int k = 0; length >= 1 && k < per_gap; ++k) {
-      if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) return;
+  // Places up to `count` simulated gaps of `length` frames for real gap i;
+  // returns how many it placed.
+  auto place = [&](size_t i, int length, int count, bool try_beside) {
+    int placed = 0;
+    for (int k = 0; length >= 1 && k < count; ++k) {
+      if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) break;
       Gap edge;
-      if (k == 0 && beside(gaps[i], length, &edge)) {
+      if (k == 0 && try_beside && beside(gaps[i], length, &edge)) {
         plan.sim.push_back(edge);
         plan.owner.push_back(i);
+        ++placed;
         continue;
       }
-      const int start = pick_position(runs, length, taken, rng);
-      if (start < 0) return;
+      const int start =
+          pick_position(runs, length, edge_gap(i) ? taken_edge : taken_inner, rng);
+      if (start < 0) break;
       Gap g;
       g.marker = m;
       g.start = start;
       g.end = start + length - 1;
+      // An edge gap's fill has one measured side: so has each of its
+      // simulated gaps, wherever it lies (no method may use the other side).
+      if (edge_gap(i)) g.at_start = gaps[i].at_start, g.at_end = gaps[i].at_end;
       plan.sim.push_back(g);
       plan.owner.push_back(i);
+      ++placed;
     }
+    return placed;
   };
+  auto cap = [&](size_t i, int share) {
+    return std::min({gaps[i].length(), longest - 2, measured / share});
+  };
+  // First one simulated gap beside each edge gap (a marker missing at both
+  // ends shares its measured frames between the two), so that no edge gap is
+  // left without an estimate in its own situation.
+  int edges = 0;
+  for (size_t i : real) edges += edge_gap(i);
+  std::vector<char> first_placed(gaps.size(), 0);
+  for (size_t i : order)  // shorter where the measured frames leave no room
+    for (int l = edge_gap(i) ? cap(i, 2 * edges) : 0; l >= 1 && !first_placed[i]; l /= 2)
+      first_placed[i] = place(i, l, 1, true) > 0;
   for (size_t i : order) {
     if (static_cast<int>(plan.sim.size()) >= kMaxSimulatedPerMarker) break;
-    const int length = std::min({gaps[i].length(), longest - 2, measured / 2});
-    place(i, length);
-    if (length < gaps[i].length() && length >= 8) place(i, length / 2);
+    const int length = cap(i, 2);
+    if (first_placed[i] && cap(i, 2 * edges) == length)
+      place(i, length, per_gap - 1, false);
+    else
+      place(i, length, per_gap, !first_placed[i]);
+    if (length < gaps[i].length() && length >= 8) place(i, length / 2, per_gap, false);
   }
   std::vector<size_t> idx(plan.sim.size());
   for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
@@ -195,10 +231,13 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
   return sorted;
 }
 
+int side_of(const Gap& g) { return g.at_start == g.at_end ? 0 : g.at_start ? 1 : 2; }
+
 // One simulated gap's outcome for one method.
 struct SimScore {
   int length = 0;
   size_t owner = 0;
+  int side = 0;  // 0: both sides measured, 1: open at the start, 2: open at the end
   double mean = kNaN, max = kNaN;  // NaN: the method could not fill it
 };
 
@@ -251,10 +290,18 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   // Every shorter simulated gap is a point (log length, log error): b is
   // their least-squares slope (clamped), and the level is fitted through all
   // of them with that slope, so no single simulated gap decides.
+  // A simulated gap filled exactly but for rounding (1e-14) would be a point
+  // far down the log scale whose level rounding decides: errors count from
+  // kFloorShare of the largest one.
+  constexpr double kFloorShare = 1e-6;
+  double largest = 0;
+  for (const SimScore& s : sims)
+    if (std::isfinite(s.mean) && s.length < length) largest = std::max(largest, s.mean);
+  const double floor = kFloorShare * largest;
   double sx = 0, sy = 0, sxx = 0, sxy = 0, ratio = 1.0;
   int n = 0, longest = 0;
   for (const SimScore& s : sims) {
-    if (!std::isfinite(s.mean) || s.length >= length || !(s.mean > 0)) continue;
+    if (!std::isfinite(s.mean) || s.length >= length || !(s.mean > floor)) continue;
     const double lx = std::log(static_cast<double>(s.length)), ly = std::log(s.mean);
     sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly, ++n;
     ratio = std::max(ratio, s.max / s.mean);
@@ -280,6 +327,21 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   return sc;
 }
 
+// The estimate of a real gap rests on the simulated gaps in its situation
+// (both sides measured, or open on the same side as it), since an edge gap's
+// fill has only one side to hold on to; on the others only where none of
+// those could be filled (an interior gap judged on edge gaps is judged
+// harder, never easier, than it is).
+MethodScore estimate_for(Method method, size_t gap, const Gap& real,
+                         const std::vector<SimScore>& sims) {
+  std::vector<SimScore> same;
+  for (const SimScore& s : sims)
+    if (s.side == side_of(real)) same.push_back(s);
+  MethodScore sc = estimate(method, gap, real.length(), same);
+  if (sc.simulated > 0 || same.size() == sims.size() || side_of(real) != 0) return sc;
+  return estimate(method, gap, real.length(), sims);
+}
+
 }  // namespace
 
 namespace {
@@ -301,8 +363,35 @@ std::map<size_t, std::vector<char>> real_donors(const Trial& trial, const std::v
   return donors;
 }
 
+// The real fill learns from every measured frame of the marker, so each
+// simulated gap must be filled from nearly as many: punching them all at once
+// would leave a short trial's marker a fraction of its frames (a marker
+// measured in 210 frames, with simulated gaps of 105 and 52 frames, kept 53)
+// and make every model method look far worse than it is. Simulated gaps are
+// scored in groups that each take at most this share of the marker's measured
+// frames (a longer simulated gap is a group of its own).
+constexpr double kGroupShare = 0.1;
+
+// Interior and edge gaps' simulated gaps may overlap (see plan_simulations):
+// a group holds one kind only.
+std::vector<std::vector<size_t>> sim_groups(const std::vector<Gap>& sim, int measured) {
+  const double budget = kGroupShare * measured;
+  std::vector<std::vector<size_t>> groups;
+  for (bool edge : {false, true}) {
+    double used = 0;
+    bool open = false;
+    for (size_t k = 0; k < sim.size(); ++k) {
+      if ((sim[k].at_start != sim[k].at_end) != edge) continue;
+      if (!open || used + sim[k].length() > budget) groups.emplace_back(), used = 0, open = true;
+      groups.back().push_back(k);
+      used += sim[k].length();
+    }
+  }
+  return groups;
+}
+
 // The simulated gaps of one marker in the working copy `w`: scores each
-// candidate on them, then restores `w`.
+// candidate on them, group by group, leaving `w` as the trial after each.
 class MarkerSims {
  public:
   MarkerSims(const Trial& trial, Trial& w, int m, const std::vector<Gap>& gaps,
@@ -314,61 +403,37 @@ class MarkerSims {
     for (const Gap& g : sim_)
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a) truth_.push_back(trial.at(f, m, a));
-    // A simulated gap keeps its real gap's situation: the markers missing
-    // during the real gap are missing during the simulated one too, so every
-    // method, the PCA included, has only the donors the real gap has.
-    const int num_markers = static_cast<int>(trial.num_markers());
-    for (size_t k = 0; k < sim_.size(); ++k) {
-      const std::vector<char>& ok = donors_[owner_[k]];
-      for (int d = 0; d < num_markers; ++d)
-        if (d != m && !ok[d])
-          for (int f = sim_[k].start; f <= sim_[k].end; ++f)
-            for (int a = 0; a < 3; ++a) w.at(f, d, a) = kNaN;
-    }
-    // Gaps of this marker as the fills see them: the real ones plus the simulated.
-    all_ = sim_;
-    for (size_t i : real) all_.push_back(gaps[i]);
-    std::sort(all_.begin(), all_.end(),
-              [](const Gap& a, const Gap& b) { return a.start < b.start; });
+    int measured = 0;
+    for (int f = 0; f < static_cast<int>(trial.num_frames()); ++f) measured += !trial.missing(f, m);
+    groups_ = sim_groups(sim_, measured);
     offset_.assign(sim_.size(), 0);
     for (size_t k = 1; k < sim_.size(); ++k) offset_[k] = offset_[k - 1] + sim_[k - 1].length();
   }
 
   // Fills the simulated gaps with `method` and scores them against the truth.
-  // pca, local and blend fill them all at once (blend from the kept pca and
-  // local fills, which is why candidates list it after them).
+  // pca, local and blend fill a group's gaps at once (blend from the kept pca
+  // and local fills, which is why candidates list it after them).
   std::vector<SimScore> score(Method method) {
-    punch();
     std::vector<SimScore> result(sim_.size());
     const bool keep = method == Method::Pca || method == Method::Local;
     if (keep) kept_[method].assign(truth_.size(), kNaN);
-    if (method == Method::Blend || method == Method::Pca || method == Method::Local) {
-      fill_sims(method);
-      for (size_t k = 0; k < sim_.size(); ++k)
-        result[k] = score_sim(k, keep ? &kept_[method] : nullptr);
-    } else {
-      // One simulated gap at a time, each cleared before the next is filled.
-      for (size_t k = 0; k < sim_.size(); ++k) {
-        apply_method(method, w_, w_, {sim_[k]}, opt_, stats_, {pca_blended_, &donors_[owner_[k]]});
-        result[k] = score_sim(k, nullptr);
-        set_missing(sim_[k]);
+    for (const std::vector<size_t>& group : groups_) {
+      punch(group);
+      if (method == Method::Blend || method == Method::Pca || method == Method::Local) {
+        fill_group(method, group);
+        for (size_t k : group) result[k] = score_sim(k, keep ? &kept_[method] : nullptr);
+      } else {
+        // One simulated gap at a time, each cleared before the next is filled.
+        for (size_t k : group) {
+          apply_method(method, w_, w_, {sim_[k]}, opt_, stats_,
+                       {pca_blended_, &donors_[owner_[k]]});
+          result[k] = score_sim(k, nullptr);
+          set_missing(sim_[k]);
+        }
       }
+      restore(group);
     }
-    clear_sims();
     return result;
-  }
-
-  // Puts the working copy back as the trial: the marker, and the donors
-  // punched beside its simulated gaps.
-  void restore() {
-    const int num_markers = static_cast<int>(trial_.num_markers());
-    for (const Gap& g : all_)
-      for (int f = g.start; f <= g.end; ++f)
-        for (int a = 0; a < 3; ++a) w_.at(f, m_, a) = trial_.at(f, m_, a);
-    for (const Gap& g : sim_)
-      for (int f = g.start; f <= g.end; ++f)
-        for (int d = 0; d < num_markers; ++d)
-          for (int a = 0; a < 3; ++a) w_.at(f, d, a) = trial_.at(f, d, a);
   }
 
  private:
@@ -376,34 +441,58 @@ class MarkerSims {
     for (int f = g.start; f <= g.end; ++f)
       for (int a = 0; a < 3; ++a) w_.at(f, m_, a) = kNaN;
   }
-  void punch() {
-    for (const Gap& g : sim_) set_missing(g);
-    for (size_t i : real_) set_missing(gaps_[i]);
+  // A simulated gap keeps its real gap's situation: the markers missing
+  // during the real gap are missing during the simulated one too, so every
+  // method, the PCA included, has only the donors the real gap has.
+  void punch(const std::vector<size_t>& group) {
+    const int num_markers = static_cast<int>(trial_.num_markers());
+    for (size_t k : group) {
+      set_missing(sim_[k]);
+      const std::vector<char>& ok = donors_[owner_[k]];
+      for (int d = 0; d < num_markers; ++d)
+        if (d != m_ && !ok[d])
+          for (int f = sim_[k].start; f <= sim_[k].end; ++f)
+            for (int a = 0; a < 3; ++a) w_.at(f, d, a) = kNaN;
+    }
   }
-  void clear_sims() {
-    for (const Gap& g : sim_) set_missing(g);
+  // Puts the working copy back as the trial: the marker's real gaps (which
+  // the model fills fill too) and the group's frames of every marker.
+  void restore(const std::vector<size_t>& group) {
+    const int num_markers = static_cast<int>(trial_.num_markers());
+    for (size_t i : real_) set_missing(gaps_[i]);
+    for (size_t k : group)
+      for (int f = sim_[k].start; f <= sim_[k].end; ++f)
+        for (int d = 0; d < num_markers; ++d)
+          for (int a = 0; a < 3; ++a) w_.at(f, d, a) = trial_.at(f, d, a);
   }
 
-  void fill_sims(Method method) {
+  void fill_group(Method method, const std::vector<size_t>& group) {
     if (method == Method::Blend) {
       const auto p = kept_.find(Method::Pca), l = kept_.find(Method::Local);
       if (p == kept_.end() || l == kept_.end()) return;
-      for (size_t k = 0; k < sim_.size(); ++k)
+      for (size_t k : group)
         for (int f = sim_[k].start; f <= sim_[k].end; ++f) {
           const size_t i = offset_[k] + (f - sim_[k].start);
           for (int a = 0; a < 3; ++a)
             w_.at(f, m_, a) = blend_average(p->second[i * 3 + a], l->second[i * 3 + a]);
         }
     } else if (method == Method::Pca) {
-      // Every gap of the marker at once, as the real fill runs it.
-      apply_method(method, w_, w_, all_, opt_, stats_, {pca_blended_});
+      // Every gap of the marker at once (the group's and the real ones), as
+      // the real fill runs it.
+      std::vector<Gap> all;
+      for (size_t k : group) all.push_back(sim_[k]);
+      for (size_t i : real_) all.push_back(gaps_[i]);
+      std::sort(all.begin(), all.end(),
+                [](const Gap& a, const Gap& b) { return a.start < b.start; });
+      apply_method(method, w_, w_, all, opt_, stats_, {pca_blended_});
     } else if (method == Method::Local) {
+      std::vector<Gap> sims;
       std::vector<const std::vector<char>*> allowed;
-      for (size_t k = 0; k < sim_.size(); ++k) allowed.push_back(&donors_[owner_[k]]);
-      const std::vector<std::string> why = fill_local(w_, w_, sim_, opt_, stats_, allowed);
+      for (size_t k : group) sims.push_back(sim_[k]), allowed.push_back(&donors_[owner_[k]]);
+      const std::vector<std::string> why = fill_local(w_, w_, sims, opt_, stats_, allowed);
       if (opt_.blend)
-        for (size_t k = 0; k < sim_.size(); ++k)
-          if (why[k].empty()) blend_borders(w_, w_, sim_[k]);
+        for (size_t j = 0; j < sims.size(); ++j)
+          if (why[j].empty()) blend_borders(w_, w_, sims[j]);
     }
   }
 
@@ -412,6 +501,7 @@ class MarkerSims {
     SimScore r;
     r.length = g.length();
     r.owner = owner_[k];
+    r.side = side_of(g);
     double sum = 0, mx = 0;
     bool ok = true;
     for (int f = g.start; f <= g.end; ++f) {
@@ -438,7 +528,7 @@ class MarkerSims {
   const bool pca_blended_;
   std::map<size_t, std::vector<char>> donors_;
   std::vector<double> truth_;
-  std::vector<Gap> all_;
+  std::vector<std::vector<size_t>> groups_;
   std::vector<size_t> offset_;
   std::map<Method, std::vector<double>> kept_;  // pca and local fills, laid out as truth_
 };
@@ -475,9 +565,8 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
       MarkerSims sims(trial, w, m, gaps, real, std::move(plan), opt, stats, pca_blended);
       for (Method method : candidates) {
         const std::vector<SimScore> result = sims.score(method);
-        for (size_t i : real) scores[i].push_back(estimate(method, i, gaps[i].length(), result));
+        for (size_t i : real) scores[i].push_back(estimate_for(method, i, gaps[i], result));
       }
-      sims.restore();
     }
     if (progress) progress(++done, static_cast<int>(markers.size()), trial.markers[m]);
   }
