@@ -6,6 +6,8 @@
 //     short crops of them, and the paper's protocol on the gap-free trials
 //     other than the balance trial (see the comment of section 3
 //     for the environment variables that run a subset).
+//  4. Training on other trials: halves of three trials train each other
+//     (GAPLESS_BENCH_ONLY=4 runs it alone).
 // Prints markdown to stdout, writes SVGs into argv[1] (default docs/figures).
 // Every method runs with its default options: nothing is tuned to the data.
 #include <algorithm>
@@ -1765,6 +1767,165 @@ void multigap() {
   g_out.clear();
 }
 
+// ---------------------------------------------------------------- section 4
+//
+// Training on other trials (issue 15): each trial is cut in two halves, and
+// each half is the target with the other as its training trial (both ways).
+// A knee, a shoulder, a wrist and a heel marker are deleted from 10 % and
+// from 50 % of the target on, one at a time; auto (the default) fills it
+// without and with the other half (fill_trained). Scored: the mean error
+// (mm) over the deleted samples each fills, on the samples both fill, and
+// the share of the deleted samples each fills (auto may leave a gap), and the
+// time per fill.
+//   GAPLESS_BENCH_ONLY=4             section 4 only
+
+struct TrainSpec {
+  const char* file;
+  const char* markers[4];  // knee, shoulder, wrist, heel
+};
+
+const TrainSpec kTrainSpecs[] = {
+    {kBalance, {"RKNE", "RSHO", "RWRA", "RHEE"}},
+    {"opensim-core/constraintTest.trc", {"R.Knee", "R.Shoulder", "R.Wrist", "R.Heel"}},
+    {"btk/SprintMotion.trc", {"R.Knee.Lat", "R.AC", "R.Wrist.Rad", "R.Calca"}},
+};
+
+struct TrainCase {
+  int spec = 0, half = 0, marker = 0, cut = 0;  // cut: 0 = from 10 %, 1 = from 50 %
+};
+
+struct TrainResult {
+  double sum_alone = 0, sum_trained = 0;  // error sums over the samples both fill
+  int both = 0, removed = 0, filled_alone = 0, filled_trained = 0;
+  double mean_alone = kNaN, mean_trained = kNaN;  // over each one's own fills
+  double ms_alone = 0, ms_trained = 0;
+};
+
+void training_section() {
+  std::printf("## Training on other trials (`--train`)\n\n");
+  std::vector<Trial> halves[3];
+  int found[3] = {};
+  for (int s = 0; s < 3; ++s) {
+    Result<Trial> t = load(kTrainSpecs[s].file);
+    if (!t) {
+      std::printf("(%s skipped: %s)\n\n", kTrainSpecs[s].file, t.error().c_str());
+      continue;
+    }
+    const int n = static_cast<int>(t->num_frames()), h = n / 2;
+    halves[s] = {coordinates(*t, 0, h), coordinates(*t, h, n - h)};
+    for (const char* m : kTrainSpecs[s].markers) found[s] += marker_index(*t, m) >= 0;
+  }
+  std::vector<TrainCase> cases;
+  for (int s = 0; s < 3; ++s)
+    for (int h = 0; h < 2 && halves[s].size() == 2; ++h)
+      for (int m = 0; m < 4; ++m)
+        for (int c = 0; c < 2; ++c)
+          if (marker_index(halves[s][h], kTrainSpecs[s].markers[m]) >= 0)
+            cases.push_back({s, h, m, c});
+  std::vector<TrainResult> results(cases.size());
+  using Clock = std::chrono::steady_clock;
+  parallel_for(static_cast<int>(cases.size()), [&](int i) {
+    const TrainCase& c = cases[i];
+    const Trial& truth = halves[c.spec][c.half];
+    const Trial& other = halves[c.spec][1 - c.half];
+    const int m = marker_index(truth, kTrainSpecs[c.spec].markers[c.marker]);
+    const int frames = static_cast<int>(truth.num_frames());
+    const int start = c.cut == 0 ? frames / 10 : frames / 2;
+    Trial gapped = truth;
+    std::vector<int> removed;  // frames whose sample was measured and is deleted
+    for (int f = start; f < frames; ++f) {
+      if (!truth.missing(f, m)) removed.push_back(f);
+      for (int a = 0; a < 3; ++a) gapped.at(f, m, a) = kNaN;
+    }
+    Trial alone = gapped, trained = gapped;
+    const auto t0 = Clock::now();
+    const bool ok_alone = fill(alone, FillOptions{}).ok();
+    const auto t1 = Clock::now();
+    const bool ok_trained = fill_trained(trained, {{"other half", &other}}, FillOptions{}).ok();
+    const auto t2 = Clock::now();
+    TrainResult& r = results[i];
+    r.ms_alone = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    r.ms_trained = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    r.removed = static_cast<int>(removed.size());
+    const double mm = mm_per_unit(truth.units);
+    auto error = [&](const Trial& t, int f) {
+      double e2 = 0;
+      for (int a = 0; a < 3; ++a) e2 += std::pow(t.at(f, m, a) - truth.at(f, m, a), 2);
+      return std::sqrt(e2) * mm;
+    };
+    double own_alone = 0, own_trained = 0;
+    for (int f : removed) {
+      const bool a = ok_alone && !alone.missing(f, m), t = ok_trained && !trained.missing(f, m);
+      if (a) ++r.filled_alone, own_alone += error(alone, f);
+      if (t) ++r.filled_trained, own_trained += error(trained, f);
+      if (a && t) ++r.both, r.sum_alone += error(alone, f), r.sum_trained += error(trained, f);
+    }
+    if (r.filled_alone) r.mean_alone = own_alone / r.filled_alone;
+    if (r.filled_trained) r.mean_trained = own_trained / r.filled_trained;
+  });
+
+  std::printf(
+      "Each trial cut in two halves; each half is the target and the other half its training "
+      "trial (both ways). One marker deleted from 10 %% or from 50 %% of the target on; auto "
+      "(the default options) fills it without and with `--train` (the other half). Error: mean "
+      "Euclidean error (mm) over the deleted samples each one fills; *both*: over the samples "
+      "both fill. Filled: share of the deleted samples filled (auto leaves a gap it expects "
+      "worse than 25 mm). Time: mean wall time per fill (2 fills at a time on 2 cores).\n\n");
+  std::printf("| trial | deleted from | marker | error alone | error trained | both: alone | "
+              "both: trained | filled alone | filled trained |\n|---|---|---|---|---|---|---|---|---|\n");
+  double grand[2][2] = {}, both[2][2] = {};  // [cut][alone/trained]
+  int removed_total[2] = {}, filled_total[2][2] = {}, n_both[2] = {};
+  double ms[2] = {};
+  for (int s = 0; s < 3; ++s)
+    for (int c = 0; c < 2; ++c)
+      for (int mk = 0; mk < 4; ++mk) {
+        TrainResult sum;
+        double own[2] = {}, ownn[2] = {};
+        for (size_t i = 0; i < cases.size(); ++i) {
+          const TrainCase& k = cases[i];
+          if (k.spec != s || k.cut != c || k.marker != mk) continue;
+          const TrainResult& r = results[i];
+          sum.sum_alone += r.sum_alone, sum.sum_trained += r.sum_trained, sum.both += r.both;
+          sum.removed += r.removed, sum.filled_alone += r.filled_alone;
+          sum.filled_trained += r.filled_trained;
+          if (r.filled_alone) own[0] += r.mean_alone * r.filled_alone, ownn[0] += r.filled_alone;
+          if (r.filled_trained)
+            own[1] += r.mean_trained * r.filled_trained, ownn[1] += r.filled_trained;
+          ms[0] += r.ms_alone, ms[1] += r.ms_trained;
+        }
+        if (sum.removed == 0) continue;
+        grand[c][0] += own[0], grand[c][1] += own[1];
+        filled_total[c][0] += sum.filled_alone, filled_total[c][1] += sum.filled_trained;
+        both[c][0] += sum.sum_alone, both[c][1] += sum.sum_trained, n_both[c] += sum.both;
+        removed_total[c] += sum.removed;
+        std::printf("| %s | %d %% | %s | %s | %s | %s | %s | %.0f %% | %.0f %% |\n",
+                    kTrainSpecs[s].file, c == 0 ? 10 : 50, kTrainSpecs[s].markers[mk],
+                    fmt(ownn[0] ? own[0] / ownn[0] : kNaN).c_str(),
+                    fmt(ownn[1] ? own[1] / ownn[1] : kNaN).c_str(),
+                    fmt(sum.both ? sum.sum_alone / sum.both : kNaN).c_str(),
+                    fmt(sum.both ? sum.sum_trained / sum.both : kNaN).c_str(),
+                    100.0 * sum.filled_alone / sum.removed, 100.0 * sum.filled_trained / sum.removed);
+      }
+  std::printf("\n| deleted from | error alone | error trained | both: alone | both: trained | "
+              "ratio (both) | filled alone | filled trained |\n|---|---|---|---|---|---|---|---|\n");
+  for (int c = 0; c < 2; ++c) {
+    if (!removed_total[c]) continue;
+    const double ba = n_both[c] ? both[c][0] / n_both[c] : kNaN;
+    const double bt = n_both[c] ? both[c][1] / n_both[c] : kNaN;
+    std::printf("| %d %% | %s | %s | %s | %s | %s | %.1f %% | %.1f %% |\n", c == 0 ? 10 : 50,
+                fmt(filled_total[c][0] ? grand[c][0] / filled_total[c][0] : kNaN).c_str(),
+                fmt(filled_total[c][1] ? grand[c][1] / filled_total[c][1] : kNaN).c_str(),
+                fmt(ba).c_str(), fmt(bt).c_str(), fmt(bt / ba, "%.2f").c_str(),
+                100.0 * filled_total[c][0] / removed_total[c],
+                100.0 * filled_total[c][1] / removed_total[c]);
+  }
+  const int n = static_cast<int>(cases.size());
+  std::printf("\nTime: %.0f ms per fill alone, %.0f ms trained (%.2fx), mean over %d fills "
+              "each.\n\n",
+              n ? ms[0] / n : kNaN, n ? ms[1] / n : kNaN, ms[0] > 0 ? ms[1] / ms[0] : kNaN, n);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1785,6 +1946,11 @@ int main(int argc, char** argv) {
   // the method); GAPLESS_BENCH_ONLY=3 runs section 3 alone.
   const char* only_env = std::getenv("GAPLESS_BENCH_ONLY");
   const std::string only = only_env ? only_env : "";
+  if (only == "4") {
+    training_section();
+    lap("training");
+    return 0;
+  }
   if (only == "3") {
     multigap();
     lap("multi-gap");
@@ -1802,5 +1968,7 @@ int main(int argc, char** argv) {
   lap("figure 7");
   multigap();
   lap("multi-gap");
+  training_section();
+  lap("training");
   return 0;
 }

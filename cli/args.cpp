@@ -16,6 +16,9 @@ std::string usage() {
          "  gapless fill FILE -o OUT [fill options] [--report REPORT.json]\n"
          "  gapless fill FILE|FOLDER... -o OUTDIR/ [fill options] [--report REPORTDIR]\n"
          "               [--jobs N] [--force]\n"
+         "  gapless fill ... --train OTHER [OTHER...]\n"
+         "    (the other trials' frames, matched by marker name, train the models and the\n"
+         "    validation; only FILE's frames are written)\n"
          "    (folders are searched recursively; outputs keep their relative paths; an\n"
          "    output newer than its input, written by this version with these options, is\n"
          "    skipped unless --force; summary.csv in OUTDIR is merged under a lock)\n"
@@ -33,7 +36,7 @@ std::string Args::get(const std::string& flag) const {
 }
 
 Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
-                const std::vector<std::string>& valued, bool fill_options) {
+                const std::vector<std::string>& valued, bool fill_options, bool train) {
   Args a;
   auto listed = [](const std::vector<std::string>& list, const std::string& s) {
     for (const std::string& w : list)
@@ -48,6 +51,11 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
     }
     if (s == "--zeros-missing") {  // every command reads files
       a.read.zeros_missing = true;
+    } else if (train && s == "--train") {
+      const size_t before = a.train.size();
+      while (i + 1 < argc && !(argv[i + 1][0] == '-' && argv[i + 1][1] != '\0'))
+        a.train.push_back(argv[++i]);
+      if (a.train.size() == before) throw UsageError{"--train needs at least one FILE"};
     } else if (listed(switches, s)) {
       a.flags[s] = "1";
     } else if (listed(valued, s)) {

@@ -25,14 +25,16 @@ struct Args {
   // Fill options in the order given (flag without "--", value text).
   std::vector<std::pair<std::string, std::string>> fill;
   gapless::ReadOptions read;  // --zeros-missing
+  std::vector<std::string> train;  // --train FILE...: every file up to the next option
   bool has(const std::string& flag) const { return flags.count(flag) != 0; }
   std::string get(const std::string& flag) const;
 };
 
 // argv[2...] of a command: `switches` and `valued` are its own flags; with
-// `fill_options`, the fill options are accepted too. Throws UsageError.
+// `fill_options`, the fill options are accepted too; with `train`, --train
+// and the files after it. Throws UsageError.
 Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
-                const std::vector<std::string>& valued, bool fill_options);
+                const std::vector<std::string>& valued, bool fill_options, bool train = false);
 
 // The core's defaults with the command line's fill options applied.
 gapless::FillOptions fill_options(const Args& args);

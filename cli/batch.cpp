@@ -81,9 +81,12 @@ bool make_dirs(const std::string& path, std::string* error) {
 // The stamp of an output: which version and options wrote it. Kept beside
 // the outputs in OUT/.gapless/REL.stamp, one file per output (parallel jobs
 // never write the same one).
-std::string stamp_text(const FillOptions& fill, const ReadOptions& read) {
+std::string stamp_text(const FillOptions& fill, const ReadOptions& read,
+                       const std::vector<std::string>& train) {
+  std::string trained;
+  for (const std::string& p : train) trained += "train " + p + "\n";
   return std::string("gapless ") + version() + "\n" + options_json(fill) +
-         (read.zeros_missing ? "\nzeros-missing\n" : "\n");
+         (read.zeros_missing ? "\nzeros-missing\n" : "\n") + trained;
 }
 
 bool newer(const std::string& a, const std::string& b) {
@@ -127,6 +130,7 @@ int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
     if (!b.report_dir.empty())
       outputs.push_back({"--report", b.report_dir + "/" + jobs[i].rel + ".json"});
   }
+  paths.insert(paths.end(), b.train_paths.begin(), b.train_paths.end());
   outputs.push_back({"the summary", b.out_dir + "/summary.csv"});
   const std::string conflict = path_conflict(paths, outputs);
   if (!conflict.empty()) return fail(kUsage, conflict);
@@ -135,7 +139,7 @@ int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
     if (!d.empty() && !make_dirs(d, &error)) return fail(kBadInput, error);
   }
 
-  const std::string stamp = stamp_text(opt, read);
+  const std::string stamp = stamp_text(opt, read, b.train_paths);
   std::vector<int> codes(jobs.size(), kOk);
   std::vector<std::string> lines(jobs.size());
   std::vector<char> skipped(jobs.size(), 0);
@@ -162,7 +166,7 @@ int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
         continue;
       }
       SummaryRow row;
-      codes[i] = fill_one(j.input, out, report, opt, read, false, &row);
+      codes[i] = fill_one(j.input, out, report, opt, read, false, &row, b.train);
       row.file = j.rel;
       lines[i] = summary_line(row);
       if (codes[i] == kOk || codes[i] == kUnfilled) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gapless/fill.h"
+#include "fill_file.h"
 #include "gapless/io.h"
 
 namespace gapless::cli {
@@ -20,6 +21,10 @@ struct BatchOptions {
   std::string out_dir, report_dir;  // report_dir "" = no reports
   int jobs = 1;
   bool force = false;
+  // --train: the trials every file trains on (null: none), and their paths
+  // (in the outputs' stamps; never overwritten).
+  const std::vector<TrainingFile>* train = nullptr;
+  std::vector<std::string> train_paths;
 };
 
 // Returns the exit code of the batch (the worst over its files).

@@ -48,6 +48,25 @@ bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, 
   return true;
 }
 
+bool read_training(const std::vector<std::string>& paths, const ReadOptions& read,
+                   std::vector<TrainingFile>* out, int* code) {
+  for (const std::string& path : paths) {
+    std::string bytes, error;
+    if (!cli::read_input_bytes(path, &bytes, &error)) {
+      *code = fail(kBadInput, "--train " + error);
+      return false;
+    }
+    Result<Trial> r = read_trial(bytes, read);
+    if (!r) {
+      *code = fail(kBadInput, "--train " + path + ": " + r.error());
+      return false;
+    }
+    for (const std::string& w : r->warnings) warn(path + ": " + w);
+    out->push_back({path, std::move(*r)});
+  }
+  return true;
+}
+
 namespace {
 
 const MethodScore* score_of(const GapResult& g, Method m) {
@@ -83,6 +102,14 @@ void print_summary(const Trial& t, const FillReport& r) {
     for (const std::string& w : g.warnings) std::printf("%-20s   warning: %s\n", "", w.c_str());
   }
   std::printf("%d of %zu gaps filled\n", r.filled_count(), r.gaps.size());
+  if (!r.trained_on.empty()) {
+    std::string names;
+    for (const std::string& n : r.trained_on) names += (names.empty() ? "" : ", ") + n;
+    std::printf("trained on this trial and %zu other%s: %s (their frames fit the models and hold "
+                "simulated gaps; none is written; each gap's report says which of them measure "
+                "its marker)\n",
+                r.trained_on.size(), r.trained_on.size() == 1 ? "" : "s", names.c_str());
+  }
   for (const SuspectFrames& q : r.suspects)
     std::printf("suspect: %s frames %s-%s lie up to %.0f mm from where the other markers put it "
                 "(typically %.1f mm): a ghost or a loose marker? (listed, not changed)\n",
@@ -158,7 +185,8 @@ Format output_format(const std::string& in, const std::string& out, const Trial&
 // Reads, fills and writes one file; returns the exit code for it. `row` is
 // its line of a batch's summary.csv.
 int fill_one(const std::string& in, const std::string& out, const std::string& report_path,
-             const FillOptions& opt, const ReadOptions& read, bool print, SummaryRow* row) {
+             const FillOptions& opt, const ReadOptions& read, bool print, SummaryRow* row,
+             const std::vector<TrainingFile>* train) {
   row->file = cli::base_name(in);
   row->status = "failed";
   Trial t;
@@ -167,10 +195,20 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
     row->error = "unreadable";
     return code;
   }
-  Result<FillReport> r = fill(t, opt);
+  std::vector<TrainingTrial> training;
+  if (train) {
+    const cli::FileId self = cli::identify(in);
+    for (const TrainingFile& f : *train) {
+      if (cli::same_file(cli::identify(f.path), self)) continue;  // never trains on itself
+      training.push_back({cli::base_name(f.path), &f.trial});
+    }
+  }
+  Result<FillReport> r = train ? fill_trained(t, training, opt) : fill(t, opt);
   if (!r) {
     row->error = r.error();
-    return fail(kUsage, in + ": " + r.error());
+    // A training trial that cannot serve is bad input; the rest, bad options.
+    return fail(r.error().rfind("training trial", 0) == 0 ? kBadInput : kUsage,
+                in + ": " + r.error());
   }
   for (const std::string& w : r->warnings) warn(in + ": " + w);
   std::string note;

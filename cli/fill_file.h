@@ -27,10 +27,24 @@ bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, 
 // Per gap, then the expected error against gap length per method.
 void print_summary(const Trial& t, const FillReport& r);
 
+// A --train trial, read once for every fill.
+struct TrainingFile {
+  std::string path;
+  Trial trial;
+};
+
+// Reads the --train files; on the first that cannot be read, prints why,
+// sets *code and returns false.
+bool read_training(const std::vector<std::string>& paths, const ReadOptions& read,
+                   std::vector<TrainingFile>* out, int* code);
+
 // Reads, fills and writes one file; returns the exit code for it. `row` is
-// its line of a batch's summary.csv. Prints the summary when `print`.
+// its line of a batch's summary.csv. Prints the summary when `print`. With
+// `train`, the fill trains on those trials too (fill_trained), except on
+// the input itself if it is one of them.
 int fill_one(const std::string& in, const std::string& out, const std::string& report_path,
-             const FillOptions& opt, const ReadOptions& read, bool print, SummaryRow* row);
+             const FillOptions& opt, const ReadOptions& read, bool print, SummaryRow* row,
+             const std::vector<TrainingFile>* train = nullptr);
 
 // A path the command would write, and what it is for (in messages).
 struct Output {

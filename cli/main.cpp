@@ -93,7 +93,7 @@ int cmd_info(int argc, char** argv) {
 
 int cmd_fill(int argc, char** argv) {
   const cli::Args a =
-      cli::parse_args(argc, argv, {"--force"}, {"-o", "--report", "--jobs"}, true);
+      cli::parse_args(argc, argv, {"--force"}, {"-o", "--report", "--jobs"}, true, true);
   if (a.positional.empty()) throw UsageError{"fill takes FILE (or several FILEs or FOLDERs and -o DIR)"};
   if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
   const FillOptions opt = cli::fill_options(a);
@@ -101,13 +101,23 @@ int cmd_fill(int argc, char** argv) {
   bool batch = a.positional.size() > 1 || out.back() == '/' || is_dir(out) || a.has("--jobs") ||
                a.has("--force");
   for (const std::string& in : a.positional) batch |= is_dir(in);
+  // Training trials are inputs too: no output may overwrite one.
+  std::vector<std::string> inputs = a.positional;
+  inputs.insert(inputs.end(), a.train.begin(), a.train.end());
+  std::vector<cli::TrainingFile> train;
+  if (!a.train.empty()) {
+    int code = 0;
+    if (!cli::read_training(a.train, a.read, &train, &code)) return code;
+  }
+  const std::vector<cli::TrainingFile>* training = a.train.empty() ? nullptr : &train;
   if (!batch) {
     std::vector<cli::Output> outputs = {{"-o", out}};
     if (a.has("--report")) outputs.push_back({"--report", a.get("--report")});
-    const std::string conflict = cli::path_conflict(a.positional, outputs);
+    const std::string conflict = cli::path_conflict(inputs, outputs);
     if (!conflict.empty()) return cli::fail(kUsage, conflict);
     SummaryRow row;
-    return cli::fill_one(a.positional[0], out, a.get("--report"), opt, a.read, true, &row);
+    return cli::fill_one(a.positional[0], out, a.get("--report"), opt, a.read, true, &row,
+                         training);
   }
   // Batch: -o (and --report) name folders.
   cli::BatchOptions b;
@@ -122,6 +132,8 @@ int cmd_fill(int argc, char** argv) {
   for (const std::string& d : {b.out_dir, b.report_dir})
     if (!d.empty() && exists(d) && !is_dir(d))
       return cli::fail(kUsage, d + ": with several inputs or a folder, -o and --report name folders");
+  b.train = training;
+  b.train_paths = a.train;
   return cli::run_batch(a.positional, opt, a.read, b);
 }
 

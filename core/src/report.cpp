@@ -50,7 +50,7 @@ std::string json_list(const std::vector<std::string>& items) {
 }
 
 
-void write_gap(Text& s, const Trial& t, const GapResult& g, double mm) {
+void write_gap(Text& s, const Trial& t, const GapResult& g, double mm, bool trained) {
   s << "{\"marker\":" << json_string(t.markers[g.gap.marker]) << ",\"start\":" << g.gap.start
     << ",\"end\":" << g.gap.end << ",\"first_frame\":" << frame_number(t, g.gap.start)
     << ",\"last_frame\":" << frame_number(t, g.gap.end) << ",\"length\":" << g.gap.length()
@@ -66,7 +66,11 @@ void write_gap(Text& s, const Trial& t, const GapResult& g, double mm) {
   s << ",\"expected_mean_mm\":" << rounded(g.expected_mean * mm, 4)
     << ",\"expected_max_mm\":" << rounded(g.expected_max * mm, 4)
     << ",\"warnings\":" << json_list(g.warnings) << ",\"jump_start\":" << rounded(g.jump_start, 3)
-    << ",\"jump_end\":" << rounded(g.jump_end, 3) << ",\"expected\":[";
+    << ",\"jump_end\":" << rounded(g.jump_end, 3);
+  // With training trials: the ones this gap's marker is measured in, whose
+  // frames its models and its expected error rest on besides this trial's.
+  if (trained) s << ",\"trained_on\":" << json_list(g.trained_on);
+  s << ",\"expected\":[";
   for (std::size_t k = 0; k < g.expected.size(); ++k) {
     const MethodScore& e = g.expected[k];
     s << (k ? "," : "") << "{\"method\":" << json_string(method_name(e.method));
@@ -148,10 +152,11 @@ std::string report_json(const Trial& t, const FillReport& r, const FillOptions& 
     << ",\"options\":" << options_json(o) << ",\"filled\":" << r.filled_count()
     << ",\"not_filled\":" << r.unfilled_count();
   if (std::isfinite(c.fill_ms)) s << ",\"fill_ms\":" << rounded(c.fill_ms, 1);
+  if (!r.trained_on.empty()) s << ",\"trained_on\":" << json_list(r.trained_on);
   s << ",\"gaps\":[";
   for (std::size_t i = 0; i < r.gaps.size(); ++i) {
     if (i) s << ",";
-    write_gap(s, t, r.gaps[i], mm);
+    write_gap(s, t, r.gaps[i], mm, !r.trained_on.empty());
   }
   s << "],\"suspect_frames\":[";
   for (std::size_t i = 0; i < r.suspects.size(); ++i) {

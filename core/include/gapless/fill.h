@@ -75,6 +75,10 @@ struct FillOptions {
   // Keep every candidate's fill of each gap in the report (GapResult::
   // alternatives), for a review that may choose another (gapless/review.h).
   bool keep_alternatives = false;
+  // Internal, set by fill_trained: the first frame of each training trial
+  // joined after the target's frames. A simulated gap never spans one (it
+  // would join two recordings as if they were one motion).
+  std::vector<int> trial_starts;
 };
 
 // One candidate's fill of one gap, kept for review (FillOptions::
@@ -133,6 +137,10 @@ struct GapResult {
   std::string decided_by = "auto";
   std::string decision;
   std::string decision_why;
+  // fill_trained: the training trials in which this gap's marker is measured:
+  // the models learnt from them and the expected error rests on this trial
+  // plus them (empty: on this trial alone).
+  std::vector<std::string> trained_on;
 };
 
 // Frames where a measured marker lies far from its reconstruction from the
@@ -150,6 +158,8 @@ struct FillReport {
   std::vector<SuspectFrames> suspects;
   std::vector<std::string> warnings;
   int pcs_used = 0;  // last PCA's number of PCs (diagnostic)
+  // fill_trained: the names of the training trials used (empty otherwise).
+  std::vector<std::string> trained_on;
   int filled_count() const;
   int unfilled_count() const;
 };
@@ -163,6 +173,25 @@ using ProgressFn = std::function<void(int, int, const std::string&)>;
 // (e.g. an unknown neighbour name), not for unfillable gaps.
 Result<FillReport> fill(Trial& trial, const FillOptions& options,
                         const ProgressFn& progress = nullptr);
+
+// A trial of the same subject and marker set whose frames help fill another
+// (fill_trained). `name` is how the report names it (a file name).
+struct TrainingTrial {
+  std::string name;
+  const Trial* trial = nullptr;
+};
+
+// fill() with the frames of other trials joined to train on: the models are
+// fitted, and the simulated gaps of self-validation placed, on the target's
+// frames and the training trials' frames together. Training markers are
+// matched to the target's by name and converted to its units; markers the
+// target does not have are ignored, and a target marker a training trial
+// lacks is missing in all its frames there. Only the target's gaps are
+// filled and only the target is changed (its measured samples bit-identical;
+// its frame count unchanged). Errors: a training trial that shares no marker
+// with the target, a null trial, and fill()'s own.
+Result<FillReport> fill_trained(Trial& target, const std::vector<TrainingTrial>& training,
+                                const FillOptions& options, const ProgressFn& progress = nullptr);
 
 // The method's option name ("pca", "auto", ...; see options.h).
 const char* method_name(Method method);

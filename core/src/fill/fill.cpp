@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "auto.h"
+#include "fill_gaps.h"
 #include "donor_fill.h"
 #include "fill_checks.h"
 #include "interpolate.h"
@@ -72,10 +73,23 @@ Result<FillReport> fill(Trial& trial, const FillOptions& options, const Progress
   if (trial.xyz.size() != trial.num_frames() * trial.num_markers() * 3)
     return make_error("trial data size does not match frames x markers x 3");
   normalize_missing(trial);
+  return fill_gaps(trial, options, find_gaps(trial), static_cast<int>(trial.num_frames()),
+                   progress);
+}
+
+// fill() once the gaps are known. fill_trained (train.cpp) passes the gaps
+// of the target's frames only, with the training frames joined after them:
+// nothing here may treat every missing sample of the trial as a gap.
+Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std::vector<Gap>& gaps,
+                             int target_frames, const ProgressFn& progress) {
   FillReport report;
-  // On the measured data, before any fill.
-  std::vector<SuspectFrames> suspects = find_suspects(trial);
-  const std::vector<Gap> gaps = find_gaps(trial);
+  // On the measured data, before any fill; only the target's frames count.
+  std::vector<SuspectFrames> suspects;
+  for (SuspectFrames& s : find_suspects(trial))
+    if (s.start < target_frames) {
+      s.end = std::min(s.end, target_frames - 1);
+      suspects.push_back(s);
+    }
   if (gaps.empty()) {
     report.suspects = std::move(suspects);
     return report;

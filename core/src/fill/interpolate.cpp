@@ -18,11 +18,18 @@ struct Knots {
 
 // Knots on each side of the gap: its measured neighbour, then further
 // measured samples about `spacing` frames apart (skipping other gaps).
-Knots collect_knots(const Trial& t, const Gap& gap, int per_side, int spacing) {
+// Knots stay inside the gap's own trial: `starts` are the first frames of
+// the training trials joined after the target (fill_trained).
+Knots collect_knots(const Trial& t, const Gap& gap, int per_side, int spacing,
+                    const std::vector<int>& starts) {
   Knots k;
   std::vector<int> before, after;
-  const int frames = static_cast<int>(t.num_frames());
-  for (int f = gap.start - 1; f >= 0 && static_cast<int>(before.size()) < per_side;) {
+  int first = 0, frames = static_cast<int>(t.num_frames());
+  for (int s : starts) {
+    if (s <= gap.start) first = std::max(first, s);
+    if (s > gap.end) frames = std::min(frames, s);
+  }
+  for (int f = gap.start - 1; f >= first && static_cast<int>(before.size()) < per_side;) {
     if (t.missing(f, gap.marker)) {
       --f;
       continue;
@@ -85,9 +92,11 @@ std::string fill_linear(const Trial& t, Trial& dst, const Gap& gap) {
   return "";
 }
 
-std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap) {
+std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap,
+                        const std::vector<int>& trial_starts) {
   if (gap.at_start || gap.at_end) return kNeedsBothSides;
-  const Knots k = collect_knots(t, gap, kSplineKnotsPerSide, std::max(1, gap.length() / 3));
+  const Knots k =
+      collect_knots(t, gap, kSplineKnotsPerSide, std::max(1, gap.length() / 3), trial_starts);
   const int n = static_cast<int>(k.x.size());
   if (n < 4) {
     if (n == 2) return fill_linear(t, dst, gap);

@@ -21,7 +21,10 @@ std::string fill_linear(const Trial& src, Trial& dst, const Gap& gap);
 // the end slopes: on the paper's balance trial that overshoots by up to 10 mm
 // on 26-98 frame gaps, against about 1 mm with spaced knots. 3 knots -> the
 // parabola through them, 2 -> a line.
-std::string fill_spline(const Trial& src, Trial& dst, const Gap& gap);
+// Its knots never cross into another trial (`trial_starts`, see
+// FillOptions::trial_starts).
+std::string fill_spline(const Trial& src, Trial& dst, const Gap& gap,
+                        const std::vector<int>& trial_starts = {});
 
 constexpr int kSplineKnotsPerSide = 3;
 

@@ -80,7 +80,7 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
         out[i] = fill_linear(src, dst, gaps[i]);
         break;
       case Method::Spline:
-        out[i] = fill_spline(src, dst, gaps[i]);
+        out[i] = fill_spline(src, dst, gaps[i], opt.trial_starts);
         break;
       case Method::Rigid:
         out[i] = fill_rigid(src, dst, gaps[i], stats, allowed);

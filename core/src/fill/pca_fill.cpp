@@ -375,6 +375,20 @@ std::vector<int> frames_where(int frames, const std::function<bool(int)>& pred) 
   return out;
 }
 
+// The frames of `gaps` of the markers `of` selects, ascending.
+// Every caller lists every missing sample of the markers it fills, except
+// fill_trained, whose training frames' missing samples are no gaps: they are
+// neither reconstructed nor make a donor look gapped.
+std::vector<int> gap_frames(const std::vector<Gap>& gaps, const std::function<bool(int)>& of) {
+  std::vector<int> out;
+  for (const Gap& gap : gaps)
+    if (of(gap.marker))
+      for (int f = gap.start; f <= gap.end; ++f) out.push_back(f);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 // The published weighting: w = exp(-d^2 / (2 sigma^2)), sigma in file units.
 struct Gauss {
   double sigma;
@@ -383,7 +397,7 @@ struct Gauss {
 
 // pca2013 and R1: all gapped markers at once, their columns zeroed together.
 std::string fill_all_at_once(Trial& t, const Prepared& p, const FillOptions& opt,
-                             const std::vector<int>& usable, const std::vector<double>& named_weight,
+                             const std::vector<Gap>& gaps, const std::vector<int>& usable, const std::vector<double>& named_weight,
                              const Gauss& gauss, FillReport& report) {
   const Method method = opt.method;
   Job job;
@@ -410,11 +424,7 @@ std::string fill_all_at_once(Trial& t, const Prepared& p, const FillOptions& opt
       if (!p.ok(f, m)) return false;
     return true;
   });
-  job.frames = frames_where(p.frames, [&](int f) {
-    for (int g : p.gapped)
-      if (!p.ok(f, g)) return true;
-    return false;
-  });
+  job.frames = gap_frames(gaps, [&](int m) { return is_gapped[m] != 0; });
   if (method == Method::Pca2013) job.fixed_pcs = opt.num_pcs;
   return run_job(t, p, job, opt, &report.pcs_used, nullptr);
 }
@@ -498,7 +508,8 @@ void fill_r2_marker(Trial& t, const Prepared& p, const R2Marker& r2, const std::
                     GramCache* cache, FillReport& report) {
   const FillOptions& opt = r2.opt;
   const int g = r2.g;
-  std::vector<int> all_frames = frames_where(p.frames, [&](int f) { return !p.ok(f, g); });
+  std::vector<int> all_frames = gap_frames(gaps, [&](int m) { return m == g; });
+  if (all_frames.empty()) return;  // gapped in training frames only (fill_trained)
   const std::string reason =
       run_job(t, p, r2.make_job(r2.keep_set(all_frames), all_frames), opt, &report.pcs_used, cache);
   if (reason.empty()) {
@@ -563,7 +574,7 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
     if (!p.never[m]) usable.push_back(m);
 
   if (method == Method::Pca2013 || opt.strategy == Strategy::R1) {
-    const std::string reason = fill_all_at_once(t, p, opt, usable, named_weight, gauss, report);
+    const std::string reason = fill_all_at_once(t, p, opt, gaps, usable, named_weight, gauss, report);
     for (int g : p.gapped) record(report, gaps, g, method, reason);
     if (progress) progress(1, 1, "all gapped markers");
     return 0;

@@ -23,16 +23,22 @@ struct Run {
   int first, last;  // measured frames, inclusive
 };
 
-std::vector<Run> measured_runs(const Trial& t, int m) {
+// Runs end where a joined training trial starts (FillOptions::trial_starts),
+// so that no simulated gap spans two recordings.
+std::vector<Run> measured_runs(const Trial& t, int m, const std::vector<int>& starts) {
   std::vector<Run> runs;
   const int frames = static_cast<int>(t.num_frames());
+  auto starts_trial = [&](int f) {
+    return std::find(starts.begin(), starts.end(), f) != starts.end();
+  };
   for (int f = 0; f < frames;) {
     if (t.missing(f, m)) {
       ++f;
       continue;
     }
     const int a = f;
-    while (f < frames && !t.missing(f, m)) ++f;
+    do ++f;
+    while (f < frames && !t.missing(f, m) && !starts_trial(f));
     runs.push_back({a, f - 1});
   }
   return runs;
@@ -125,7 +131,7 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
   const int frames = static_cast<int>(trial.num_frames());
   int measured = 0;
   for (int f = 0; f < frames; ++f) measured += !trial.missing(f, m);
-  const std::vector<Run> runs = measured_runs(trial, m);
+  const std::vector<Run> runs = measured_runs(trial, m, opt.trial_starts);
   int longest = 0;
   for (const Run& r : runs) longest = std::max(longest, r.last - r.first + 1);
   // Seeded by the marker's name, not its index, so positions do not depend
@@ -162,6 +168,8 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
     const int last = first + length - 1;
     const int lo = real.at_end ? first - 1 : first, hi = real.at_end ? last : last + 1;
     if (lo < 0 || hi >= frames) return false;
+    for (int s : opt.trial_starts)
+      if (lo < s && s <= hi) return false;  // would span two trials
     for (int f = lo; f <= hi; ++f)
       if (trial.missing(f, m) || taken_edge[f]) return false;
     for (int f = lo; f <= hi; ++f) taken_edge[f] = 1;
