@@ -62,7 +62,7 @@ Result<std::string> write_motive(const Trial& trial) {
   std::string out;
   if (s.format == Format::Motive && rows::source_texts_usable(trial)) {
     const std::string_view eol = s.line_ending;
-    out.reserve(s.rows.size() * (s.rows[0].size() + 2));
+    out.reserve(rows::source_rows_capacity(s));
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
       rows::append_source_row(out, trial, f, format, "", scratch);

@@ -52,7 +52,7 @@ Result<std::string> write_qualisys(const Trial& trial) {
   if (s.format == Format::Qualisys && rows::source_texts_usable(trial)) {
     const rows::NumberFormat format(trial);
     const std::string_view eol = s.line_ending;
-    out.reserve(s.rows.size() * (s.rows[0].size() + 2));
+    out.reserve(rows::source_rows_capacity(s));
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
       rows::append_source_row(out, trial, f, format, s.missing_text, scratch);

@@ -40,6 +40,17 @@ void NumberFormat::append(std::string& out, double value) const {
   }
 }
 
+std::size_t source_rows_capacity(const SourceInfo& source) {
+  std::size_t bytes = 0, lines = 0;
+  for (const std::vector<std::string>* part :
+       {&source.header_lines, &source.rows, &source.trailer_lines}) {
+    for (const std::string& line : *part) bytes += line.size();
+    lines += part->size();
+  }
+  bytes += lines * source.line_ending.size();
+  return bytes + bytes / 8 + 4096;
+}
+
 void append_lines(std::string& out, const std::vector<std::string>& lines, std::string_view eol) {
   for (const std::string& line : lines) {
     out += line;

@@ -30,6 +30,11 @@ class NumberFormat {
   char exponent_char_;
 };
 
+// Bytes to reserve for a file written back from its source rows: the source
+// text itself, and an eighth more for the cells a fill lengthens, so that the
+// output is not copied into a larger buffer as it grows.
+std::size_t source_rows_capacity(const SourceInfo& source);
+
 // Appends `lines` joined by `eol`, each followed by `eol`.
 void append_lines(std::string& out, const std::vector<std::string>& lines, std::string_view eol);
 

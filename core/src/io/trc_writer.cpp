@@ -46,7 +46,7 @@ Result<std::string> write_trc(const Trial& trial) {
   const rows::NumberFormat format(trial);
   std::vector<std::string_view> scratch;
   std::string out;
-  out.reserve(reproduce ? s.rows.size() * (s.rows[0].size() + 2) : frames * markers * 30);
+  out.reserve(reproduce ? rows::source_rows_capacity(s) : frames * markers * 30);
   if (reproduce) {
     const std::string_view eol = s.line_ending;
     rows::append_lines(out, s.header_lines, eol);
