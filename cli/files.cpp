@@ -150,13 +150,17 @@ bool read_input_bytes(const std::string& path, std::string* bytes, std::string* 
   }
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   bytes->clear();
-  if (regular) bytes->reserve(static_cast<std::size_t>(st.st_size));
+  // A regular file is read into one buffer of its size (and a byte more, to
+  // see the end): growing by chunks would fill and copy it again.
+  if (regular) bytes->reserve(static_cast<std::size_t>(st.st_size) + 1);
   constexpr std::size_t kChunk = 1 << 20;
   bool sniffed = regular;  // a regular file's size is already bounded
   for (;;) {
     const std::size_t old = bytes->size();
-    bytes->resize(old + kChunk);
-    const ssize_t n = ::read(fd, &(*bytes)[old], kChunk);
+    const std::size_t room = bytes->capacity() - old;
+    const std::size_t want = regular && room > 0 ? room : kChunk;
+    bytes->resize(old + want);
+    const ssize_t n = ::read(fd, &(*bytes)[old], want);
     if (n < 0) {
       const int err = errno;
       bytes->resize(old);
