@@ -1799,10 +1799,14 @@ struct TrainResult {
   int both = 0, removed = 0, filled_alone = 0, filled_trained = 0;
   double mean_alone = kNaN, mean_trained = kNaN;  // over each one's own fills
   double ms_alone = 0, ms_trained = 0;
+  // Gaps auto held back (over the limit): the held fill's actual and
+  // expected mean error (mm), alone [0] and trained [1].
+  int held[2] = {};
+  double held_actual[2] = {}, held_expected[2] = {};
 };
 
 void training_section() {
-  std::printf("## Training on other trials (`--train`)\n\n");
+  std::printf("## 4. Training on other trials (`--train`)\n\n");
   std::vector<Trial> halves[3];
   int found[3] = {};
   for (int s = 0; s < 3; ++s) {
@@ -1839,11 +1843,33 @@ void training_section() {
     }
     Trial alone = gapped, trained = gapped;
     const auto t0 = Clock::now();
-    const bool ok_alone = fill(alone, FillOptions{}).ok();
+    Result<FillReport> rep_alone = fill(alone, FillOptions{});
     const auto t1 = Clock::now();
-    const bool ok_trained = fill_trained(trained, {{"other half", &other}}, FillOptions{}).ok();
+    Result<FillReport> rep_trained = fill_trained(trained, {{"other half", &other}}, FillOptions{});
     const auto t2 = Clock::now();
+    const bool ok_alone = rep_alone.ok(), ok_trained = rep_trained.ok();
     TrainResult& r = results[i];
+    const double unit_mm = mm_per_unit(truth.units);
+    for (int k = 0; k < 2; ++k) {
+      const Result<FillReport>& rep = k == 0 ? rep_alone : rep_trained;
+      if (!rep.ok()) continue;
+      for (const GapResult& g : rep->gaps) {
+        if (!g.over_limit || g.held.empty()) continue;
+        double sum = 0;
+        int n = 0;
+        for (int f = g.gap.start; f <= g.gap.end; ++f) {
+          if (truth.missing(f, m)) continue;
+          double e2 = 0;
+          for (int a = 0; a < 3; ++a)
+            e2 += std::pow(g.held[(f - g.gap.start) * 3 + a] - truth.at(f, m, a), 2);
+          sum += std::sqrt(e2) * unit_mm, ++n;
+        }
+        if (!n) continue;
+        ++r.held[k];
+        r.held_actual[k] += sum / n;
+        r.held_expected[k] += g.expected_mean * unit_mm;
+      }
+    }
     r.ms_alone = std::chrono::duration<double, std::milli>(t1 - t0).count();
     r.ms_trained = std::chrono::duration<double, std::milli>(t2 - t1).count();
     r.removed = static_cast<int>(removed.size());
@@ -1919,6 +1945,18 @@ void training_section() {
                 100.0 * filled_total[c][0] / removed_total[c],
                 100.0 * filled_total[c][1] / removed_total[c]);
   }
+  int held[2] = {};
+  double held_actual[2] = {}, held_expected[2] = {};
+  for (const TrainResult& r : results)
+    for (int k = 0; k < 2; ++k)
+      held[k] += r.held[k], held_actual[k] += r.held_actual[k],
+          held_expected[k] += r.held_expected[k];
+  for (int k = 0; k < 2; ++k)
+    if (held[k])
+      std::printf("\n%s, auto held %d gap%s over the limit: the held fill's actual mean error "
+                  "%.1f mm, its expectation %.1f mm (means over those gaps).\n",
+                  k == 0 ? "Alone" : "Trained", held[k], held[k] == 1 ? "" : "s",
+                  held_actual[k] / held[k], held_expected[k] / held[k]);
   const int n = static_cast<int>(cases.size());
   std::printf("\nTime: %.0f ms per fill alone, %.0f ms trained (%.2fx), mean over %d fills "
               "each.\n\n",
