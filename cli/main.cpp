@@ -5,12 +5,14 @@
 #include <fcntl.h>
 #include <malloc.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -187,6 +189,24 @@ int cmd_evaluate(int argc, char** argv) {
   return kOk;
 }
 
+#ifdef __GLIBC__
+// Asks for the heap in transparent huge pages (2 MiB), which Linux gives a
+// region on request (THP "madvise", Debian's default). A run touches its
+// input, the rows kept for writing back, the samples and the output once
+// each, and a 4 KiB page fault cost about 20 us on the virtual machine of
+// docs/speed.md: 4 700 of them were 95 ms of a 130 ms fill of the balance
+// trial; with huge pages ~800 faults remain, and the run took 65 ms.
+void prefer_huge_pages() {
+  void* block = std::malloc(1 << 20);  // grows the heap by M_TOP_PAD (set before)
+  if (block == nullptr) return;
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const std::uintptr_t from = (reinterpret_cast<std::uintptr_t>(block) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t to = reinterpret_cast<std::uintptr_t>(::sbrk(0)) & ~(kHuge - 1);
+  if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+  std::free(block);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -199,6 +219,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
+  prefer_huge_pages();
 #endif
   if (argc < 2) {
     std::cerr << cli::usage();
