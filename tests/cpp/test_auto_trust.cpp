@@ -243,6 +243,29 @@ TEST(AutoTrust, AFillOutsideTheMeasuredRangeIsNotVouchedForBySimulatedGaps) {
   EXPECT_FALSE(g.filled) << "auto wrote " << method_name(g.method);
 }
 
+TEST(AutoTrust, ProgressMovesPerMarkerAndCandidateAndEndsAtItsTotal) {
+  // On a long trial one marker's validation takes seconds: auto reports a
+  // step per marker and candidate, then its fills and its choice, on one
+  // scale that only grows and ends at its total.
+  Trial t = synthetic_trial(600, 10, 3);
+  punch(t, 1, 100, 160);
+  punch(t, 4, 300, 340);
+  punch(t, 7, 500, 599);
+  std::vector<std::pair<int, int>> steps;
+  FillOptions o;
+  o.method = Method::Auto;
+  Result<FillReport> r = fill(t, o, [&](int done, int total, const std::string&) {
+    steps.push_back({done, total});
+  });
+  ASSERT_TRUE(r.ok());
+  const int total = 3 * 7 + 2 + 3;  // 3 markers x 7 candidates, 2 fills, 3 choices
+  ASSERT_EQ(steps.size(), static_cast<size_t>(total));
+  for (size_t k = 0; k < steps.size(); ++k) {
+    EXPECT_EQ(steps[k].second, total);
+    EXPECT_EQ(steps[k].first, static_cast<int>(k) + 1);
+  }
+}
+
 TEST(AutoTrust, TheLimitMustBePositive) {
   Trial t = synthetic_trial(100, 6);
   punch(t, 0, 10, 20);

@@ -77,7 +77,7 @@ async function startLongFill(page) {
   await page.click('[data-testid=fill-button]');
   const { request } = await waitForRequest(page, before, {
     states: ['busy'],
-    text: /^Filling… [1-9]\d*\/60 markers/,
+    text: /^Filling… \d+ % \(/,
     timeout: 60000,
   });
   return request;

@@ -7,6 +7,7 @@ import {
   abandonedFillMessage,
   engineStoppedMessage,
   fileTooLargeMessage,
+  fillProgressText,
   readerNotesMessage,
 } from '../../web/src/shared/messages.js';
 import { EngineStoppedError } from '../../web/src/shared/protocol.js';
@@ -69,5 +70,18 @@ describe('the engine stopping', () => {
     expect(readerNotesMessage('a.trc', ['a.', 'b', 'c', 'd', 'e'])).toBe(
       'Opened "a.trc" with 5 notes: a; b; c (and 2 more).',
     );
+  });
+});
+
+describe('fill progress text', () => {
+  it('says how far and on what; no time left before there is something to extrapolate from', () => {
+    expect(fillProgressText(0, 10, 'LKNE (pca)', 0)).toBe('Filling… 0 % (LKNE (pca))');
+    expect(fillProgressText(1, 2, 'B', 400)).toBe('Filling… 50 % (B)');
+    expect(fillProgressText(1, 100, 'B', 5000)).toBe('Filling… 1 % (B)');
+  });
+  it('extrapolates the time left from the time so far', () => {
+    expect(fillProgressText(1, 4, 'B', 3000)).toBe('Filling… 25 % (B) · about 9 s left');
+    expect(fillProgressText(10, 100, '', 30000)).toBe('Filling… 10 % · about 5 min left');
+    expect(fillProgressText(4, 4, 'B', 3000)).toBe('Filling… 100 % (B)');
   });
 });

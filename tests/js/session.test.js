@@ -226,7 +226,7 @@ describe('Session', () => {
     const call = client.last('fill');
     expect(call.options).toEqual({ method: 'linear' });
     call.onProgress({ done: 1, total: 2, marker: 'B' });
-    expect(session.status.text).toBe('Filling… 1/2 markers (B)');
+    expect(session.status.text).toBe('Filling… 50 % (B)');
     expect(session.progress).toEqual({ value: 1, max: 2 });
     call.answer(fillReply());
     await filling;

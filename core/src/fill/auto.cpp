@@ -202,25 +202,43 @@ std::string unfilled_reason(const std::vector<Candidate>& cs) {
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::vector<Gap>& gaps,
                              const DonorStats& stats, const ProgressFn& progress) {
   const std::vector<Method>& methods = auto_candidates();
+  std::vector<int> gapped;
+  for (const Gap& g : gaps)
+    if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
+  // One progress scale for all of auto: the validation (a step per marker
+  // and candidate), the pca and the local fill of the real gaps, then the
+  // choice (a step per marker).
+  const int validation_steps = static_cast<int>(gapped.size() * methods.size());
+  const int total = validation_steps + 2 + static_cast<int>(gapped.size());
+  ProgressFn validation_progress;
+  if (progress)
+    validation_progress = [&](int done, int, const std::string& what) {
+      progress(done, total, what);
+    };
   const std::vector<std::vector<MethodScore>> scores =
-      self_validate(trial, gaps, methods, opt, stats, true, progress);
+      self_validate(trial, gaps, methods, opt, stats, true, validation_progress);
   const Trial original = coordinates_only(trial);
   // The PCA fills every gap of a marker at once: run it once, use it per gap.
   Trial pca = coordinates_only(trial);
   const std::vector<std::string> pca_reason = apply_method(Method::Pca, pca, pca, gaps, opt, stats, {true});
+  if (progress) progress(validation_steps + 1, total, "pca fill of the gaps");
   // So does local (one PCA per marker and segment).
   Trial local = coordinates_only(trial);
   const std::vector<std::string> local_reason =
       apply_method(Method::Local, original, local, gaps, opt, stats, {true});
+  if (progress) progress(validation_steps + 2, total, "local fill of the gaps");
+  int chosen_markers = 0;
+  auto marker_done = [&](size_t i) {
+    if (progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gaps[i].marker))
+      progress(validation_steps + 2 + ++chosen_markers, total,
+               "choice per gap: " + trial.markers[gaps[i].marker]);
+  };
   Trial scratch = coordinates_only(trial);
   const double mm = mm_per_unit(trial.units);
   const double limit = opt.max_expected_error_mm / (mm > 0 ? mm : 1.0);
 
   FillReport report;
   BodyReachCache reach_cache;
-  std::vector<int> gapped;
-  for (const Gap& g : gaps)
-    if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
   const FillChecks checks = fill_checks(original, gapped);
   for (size_t i = 0; i < gaps.size(); ++i) {
     const Gap& gap = gaps[i];
@@ -320,6 +338,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
         r.expected_max = held->expected_max;
       }
       report.gaps.push_back(std::move(r));
+      marker_done(i);
       continue;
     }
     const Candidate& best = *order.front();
@@ -358,12 +377,14 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
                  " expects " + mm_text(best.expected, mm) + " mm > limit " +
                  mm_text(opt.max_expected_error_mm, 1.0) + " mm";
       report.gaps.push_back(std::move(r));
+      marker_done(i);
       continue;
     }
     copy_in(trial, gap, best.xyz);
     r.filled = true;
     r.method = best.method;
     report.gaps.push_back(std::move(r));
+    marker_done(i);
   }
   return report;
 }

@@ -554,7 +554,9 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
   std::vector<int> markers;
   for (const Gap& g : gaps)
     if (markers.empty() || markers.back() != g.marker) markers.push_back(g.marker);
+  // Progress in steps of one marker and candidate.
   int done = 0;
+  const int total = static_cast<int>(markers.size() * candidates.size());
   for (int m : markers) {
     std::vector<size_t> real;  // indices into gaps
     for (size_t i = 0; i < gaps.size(); ++i)
@@ -569,14 +571,19 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
               "no room for a simulated gap (the marker is measured for at most 2 frames in a row)";
           scores[i].push_back(sc);
         }
+      done += static_cast<int>(candidates.size());
+      if (progress) progress(done, total, trial.markers[m]);
     } else {
       MarkerSims sims(trial, w, m, gaps, real, std::move(plan), opt, stats, pca_blended);
       for (Method method : candidates) {
         const std::vector<SimScore> result = sims.score(method);
         for (size_t i : real) scores[i].push_back(estimate_for(method, i, gaps[i], result));
+        // Per marker and candidate: on a long trial one marker's validation
+        // takes seconds, and the progress must not stall that long.
+        if (progress)
+          progress(++done, total, trial.markers[m] + " (" + method_name(method) + ")");
       }
     }
-    if (progress) progress(++done, static_cast<int>(markers.size()), trial.markers[m]);
   }
   return scores;
 }

@@ -16,6 +16,7 @@ import {
   abandonedFillMessage,
   engineStoppedMessage,
   fileTooLargeMessage,
+  fillProgressText,
   readerNotesMessage,
 } from '../shared/messages.js';
 import { filledName } from '../shared/names.js';
@@ -296,6 +297,7 @@ export class Session {
     this.changed();
     this.setProgress(null); // under way; how far is known at the first marker
     let request = this.beginStatus('Filling…');
+    const started = performance.now();
     // A file refused while this fill runs takes the status for its error;
     // the fill's next message takes it back, as a new request (a file being
     // read, which may replace the trial, keeps it).
@@ -312,7 +314,7 @@ export class Session {
         options,
         ({ done, total, marker }) => {
           this.setProgress(done, Math.max(1, total));
-          say(`Filling… ${done}/${total} markers (${marker})`);
+          say(fillProgressText(done, total, marker, performance.now() - started));
         },
         this.context(),
       );

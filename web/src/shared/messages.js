@@ -54,3 +54,18 @@ export function readerNotesMessage(name, warnings) {
   const more = warnings.length > 3 ? ` (and ${warnings.length - 3} more)` : '';
   return `Opened "${name}" with ${warnings.length === 1 ? 'a note' : `${warnings.length} notes`}: ${shown}${more}.`;
 }
+
+// The status text while a fill runs: how far (per cent of the core's steps:
+// for auto, one per marker and candidate of the validation, then the fills
+// and the choice), what it is on, and the time left, extrapolated from the
+// time so far once there is something to extrapolate from (1 s, 2 % done).
+export function fillProgressText(done, total, what, elapsedMs) {
+  const share = total > 0 ? Math.min(1, Math.max(0, done / total)) : 0;
+  let text = `Filling… ${Math.floor(share * 100)} %`;
+  if (what) text += ` (${what})`;
+  if (share >= 0.02 && share < 1 && elapsedMs >= 1000) {
+    const left = (elapsedMs * (1 - share)) / share / 1000;
+    text += left < 60 ? ` · about ${Math.max(1, Math.round(left))} s left` : ` · about ${Math.round(left / 60)} min left`;
+  }
+  return text;
+}
