@@ -62,7 +62,26 @@ val fill_and_write(Trial& trial, const val& options, const val& progress, double
       progress(done, total, marker);
     };
   }
-  auto report = gapless::fill(trial, fill_options, on_progress);
+  // Training trials ({training: [{name, bytes}]} in context): parsed here,
+  // their frames joined for the fill (gapless::fill_trained).
+  std::vector<Trial> training;
+  std::vector<gapless::TrainingTrial> train_on;
+  const val list = context.isUndefined() || context.isNull() ? val::undefined() : context["training"];
+  if (!list.isUndefined() && !list.isNull()) {
+    const int n = list["length"].as<int>();
+    training.reserve(n);
+    for (int i = 0; i < n; ++i) {
+      const std::string name = list[i]["name"].isString() ? list[i]["name"].as<std::string>() : "";
+      auto t = gapless::read_trial(list[i]["bytes"].as<std::string>());
+      if (!t) return error_value("training trial " + name + ": " + t.error());
+      training.push_back(std::move(*t));
+      train_on.push_back({name, nullptr});
+    }
+    for (int i = 0; i < n; ++i) train_on[i].trial = &training[i];
+  }
+  auto report = list.isUndefined() || list.isNull()
+                    ? gapless::fill(trial, fill_options, on_progress)
+                    : gapless::fill_trained(trial, train_on, fill_options, on_progress);
   if (!report) return error_value(report.error());
   const double t2 = now_ms();
 

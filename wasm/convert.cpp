@@ -125,6 +125,7 @@ val report_value(const FillReport& report, double mm) {
     g.set("decision", r.decision);
     g.set("jumpStart", r.jump_start);
     g.set("jumpEnd", r.jump_end);
+    g.set("trainedOn", string_array(r.trained_on));  // the training trials behind it
     gaps.call<void>("push", g);
   }
   out.set("gaps", gaps);
@@ -140,6 +141,7 @@ val report_value(const FillReport& report, double mm) {
   }
   out.set("suspects", suspects);
   out.set("warnings", string_array(report.warnings));
+  out.set("trainedOn", string_array(report.trained_on));
   out.set("pcsUsed", report.pcs_used);
   out.set("filledCount", report.filled_count());
   out.set("unfilledCount", report.unfilled_count());

@@ -4,7 +4,7 @@
 // decimation.
 import { unzipSync, strFromU8 } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { createEntries, poolSize, runBatch, statusText } from '../../web/src/page/batch.js';
+import { createEntries, poolSize, requeue, runBatch, statusText } from '../../web/src/page/batch.js';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -312,6 +312,49 @@ describe('runBatch', () => {
     expect(entries.map((e) => e.status)).toEqual(['cancelled', 'cancelled']);
     expect(summary.cancelled).toBe(2);
   }, 3000);
+});
+
+describe('training on other trials', () => {
+  it('each fill gets the checked trials but itself as training, by their path and bytes', async () => {
+    const { createClient, log } = fakeClients();
+    const entries = createEntries([
+      { name: 'a.trc', bytes: text('trial a') },
+      { name: 'b.trc', path: 'sub/b.trc', load: async () => text('trial b') },
+      { name: 'c.trc', bytes: text('trial c') },
+    ]);
+    const training = [entries[0], entries[1]];
+    await runBatch(entries, { createClient, workers: 1, training });
+    const named = log.contexts.map((c) => (c.training || []).map((t) => [t.name, new TextDecoder().decode(t.bytes)]));
+    expect(named).toEqual([
+      [['sub/b.trc', 'trial b']],
+      [['a.trc', 'trial a']],
+      [
+        ['a.trc', 'trial a'],
+        ['sub/b.trc', 'trial b'],
+      ],
+    ]);
+    expect(entries.map((e) => e.status)).toEqual(['done', 'done', 'done']);
+  });
+
+  it('without training the context has none; requeue makes a finished batch fillable again', async () => {
+    const { createClient, log } = fakeClients();
+    const entries = createEntries(inputs(2, { bad: [1] }));
+    entries.push(...createEntries([{ name: 'refused.trc' }]).map((e) => ({ ...e, index: 2, status: 'failed' })));
+    await runBatch(entries, { createClient, workers: 1 });
+    expect(log.contexts.every((c) => !('training' in c))).toBe(true);
+    requeue(entries);
+    // read files are queued again (the one that failed to open too); one refused before reading stays failed
+    expect(entries.map((e) => e.status)).toEqual(['queued', 'queued', 'failed']);
+    expect(entries[0].result).toBe(null);
+  });
+
+  it('a done row names the trials it was trained on', () => {
+    const entry = {
+      status: 'done',
+      result: { report: { filledCount: 2, unfilledCount: 0, trainedOn: ['a.trc', 'b.trc'] } },
+    };
+    expect(statusText(entry)).toBe('done: 2 of 2 gaps filled · trained on a.trc, b.trc');
+  });
 });
 
 describe('status text', () => {

@@ -2,7 +2,7 @@
 // the timing once it is done, and "Download all (zip)". Hidden until a batch
 // starts. The scheduling is batch.js's; the zip and its names downloads.js's;
 // summary.csv is the core's (a worker's summary request).
-import { createEntries, runBatch, statusText } from './batch.js';
+import { createEntries, requeue, runBatch, statusText } from './batch.js';
 import { batchFiles, downloadBlob, summaryRows, zipFiles } from './downloads.js';
 import { readFileBytes } from './files.js';
 import { formatMm } from '../shared/gaps.js';
@@ -42,6 +42,38 @@ export class BatchPanel {
       th.title = "Mean expected error of the file's fills (self-validation), in mm";
       head.appendChild(th);
     }
+    // Training on other trials: a checkbox per row (and one for all) marks
+    // the trials that train the others' fills; "Fill again" runs the batch
+    // again with them (each trial trains on the checked others, never on
+    // itself). The report names them (trained_on).
+    if (head && !head.querySelector('[data-column=train]')) {
+      const th = document.createElement('th');
+      th.dataset.column = 'train';
+      th.title = "Use this trial's frames to train the other trials' fills";
+      const all = document.createElement('input');
+      all.type = 'checkbox';
+      all.setAttribute('data-testid', 'batch-train-all');
+      all.setAttribute('aria-label', 'Train every trial on the others');
+      all.addEventListener('change', () => {
+        for (const entry of this.entries) entry.train = all.checked;
+        for (const tr of this.rows) {
+          const box = tr.querySelector('input[type=checkbox]');
+          if (box) box.checked = all.checked;
+        }
+        this.updateTrainButton();
+      });
+      th.append(all, ' Train');
+      head.appendChild(th);
+      this.trainAll = all;
+    }
+    this.trainButton = document.createElement('button');
+    this.trainButton.type = 'button';
+    this.trainButton.disabled = true;
+    this.trainButton.setAttribute('data-testid', 'batch-train');
+    this.trainButton.textContent = 'Fill again, trained on the checked trials';
+    this.trainButton.title = "Fill every trial again, its models trained on the checked trials' frames too";
+    el.download.before(this.trainButton);
+    this.trainButton.addEventListener('click', () => this.fillTrained());
     el.download.addEventListener('click', () => this.download());
     el.cancel.addEventListener('click', () => this.abort?.abort());
     el.close.addEventListener('click', () => {
@@ -52,6 +84,7 @@ export class BatchPanel {
       el.table.tBodies[0].replaceChildren();
     });
     el.table.addEventListener('click', (e) => {
+      if (e.target.closest('input')) return; // a training checkbox, not an open
       const tr = e.target.closest('tr[data-index]');
       const entry = tr && this.entries[Number(tr.dataset.index)];
       if (entry && entry.bytes) this.onOpen(entry);
@@ -101,20 +134,7 @@ export class BatchPanel {
         return null;
       }
       this.options = this.getOptions();
-      this.abort = new AbortController();
-      cancel.disabled = false;
-      table.dataset.state = 'running';
-      const workers = Math.min(this.workers, this.entries.length);
-      this.setStatus(`Filling ${this.entries.length} files with ${workers} worker${workers === 1 ? '' : 's'}…`);
-      const summary = await runBatch(this.entries, {
-        createClient: this.createClient,
-        workers: this.workers,
-        options: this.options,
-        onUpdate: (entry) => this.queueRow(entry),
-        signal: this.abort.signal,
-      });
-      this.finish(summary);
-      return summary;
+      return await this.run([]);
     } catch (e) {
       this.setStatus(`The batch stopped: ${e.message}`);
       table.dataset.state = 'failed';
@@ -123,6 +143,64 @@ export class BatchPanel {
       this.running = false;
       cancel.disabled = true;
       this.abort = null;
+      this.updateTrainButton();
+    }
+  }
+
+  // Fills the queued entries (training: the entries that train the others).
+  async run(training) {
+    const { table, cancel } = this.el;
+    this.abort = new AbortController();
+    cancel.disabled = false;
+    this.trainButton.disabled = true;
+    table.dataset.state = 'running';
+    table.dataset.trainedOn = String(training.length);
+    const workers = Math.min(this.workers, this.entries.length);
+    const trained = training.length ? `, trained on ${training.length} of them` : '';
+    this.setStatus(`Filling ${this.entries.length} files with ${workers} worker${workers === 1 ? '' : 's'}${trained}…`);
+    const summary = await runBatch(this.entries, {
+      createClient: this.createClient,
+      workers: this.workers,
+      options: this.options,
+      onUpdate: (entry) => this.queueRow(entry),
+      signal: this.abort.signal,
+      training,
+    });
+    this.finish(summary);
+    return summary;
+  }
+
+  updateTrainButton() {
+    const checked = this.entries.filter((e) => e.train).length;
+    // one checked trial trains the others; it needs another to train itself
+    this.trainButton.disabled = this.running || checked === 0 || this.entries.length < 2;
+    if (this.trainAll) this.trainAll.checked = checked > 0 && checked === this.entries.length;
+  }
+
+  // The batch again, every trial trained on the checked ones (but itself).
+  async fillTrained() {
+    if (this.running) return null;
+    const training = this.entries.filter((e) => e.train);
+    if (!training.length) return null;
+    this.running = true;
+    const { table, download, cancel } = this.el;
+    table.dataset.request = String(this.nextRequest());
+    download.disabled = true;
+    this.summary = null;
+    try {
+      this.options = this.getOptions();
+      requeue(this.entries);
+      for (const entry of this.entries) this.renderRow(entry);
+      return await this.run(training);
+    } catch (e) {
+      this.setStatus(`The batch stopped: ${e.message}`);
+      table.dataset.state = 'failed';
+      return null;
+    } finally {
+      this.running = false;
+      cancel.disabled = true;
+      this.abort = null;
+      this.updateTrainButton();
     }
   }
 
@@ -174,9 +252,19 @@ export class BatchPanel {
       tr.dataset.index = String(entry.index);
       tr.tabIndex = 0;
       tr.title = 'Open this file in the viewer (once it has been read)';
-      for (let k = 0; k < 7; k++) tr.appendChild(document.createElement('td'));
+      for (let k = 0; k < 8; k++) tr.appendChild(document.createElement('td'));
       tr.cells[0].textContent = entry.path;
       tr.cells[1].className = 'status';
+      const box = document.createElement('input');
+      box.type = 'checkbox';
+      box.checked = entry.train;
+      box.setAttribute('data-testid', 'batch-train-check');
+      box.setAttribute('aria-label', `Train the other trials on ${entry.path}`);
+      box.addEventListener('change', () => {
+        entry.train = box.checked;
+        this.updateTrainButton();
+      });
+      tr.cells[7].appendChild(box);
       return tr;
     });
     tbody.replaceChildren(...this.rows);

@@ -38,6 +38,7 @@ export function createEntries(inputs) {
     fillMs: null,
     wallMs: null,
     worker: -1,
+    train: false, // the user marked it as a training trial for the others
   }));
 }
 
@@ -50,8 +51,9 @@ export function statusText(entry) {
     case 'filling':
       return entry.total > 0 ? `filling ${entry.done}/${entry.total}` : 'filling';
     case 'done': {
-      const { filledCount, unfilledCount } = entry.result.report;
-      return `done: ${filledCount} of ${filledCount + unfilledCount} gaps filled`;
+      const { filledCount, unfilledCount, trainedOn } = entry.result.report;
+      const trained = trainedOn && trainedOn.length ? ` · trained on ${trainedOn.join(', ')}` : '';
+      return `done: ${filledCount} of ${filledCount + unfilledCount} gaps filled${trained}`;
     }
     case 'failed':
       return `failed: ${entry.message || 'unknown error'}`;
@@ -80,12 +82,15 @@ const isCancel = (e) => e && e.name === 'CancelledError';
 // createClient(lane) -> {open(name, bytes), fill(options, onProgress,
 // context), dispose()} (a GaplessClient). A client whose file failed is disposed and
 // the next file gets a fresh one, so a worker left broken by one file cannot
-// fail the rest. onUpdate(entry) after every change. Resolves to
+// fail the rest. onUpdate(entry) after every change. `training`: entries
+// whose frames train every other entry's fill (core fill_trained; never an
+// entry's own). Resolves to
 // {totalMs, fillSumMs, wallSumMs, workers, done, failed, cancelled}.
 export async function runBatch(
   entries,
-  { createClient, workers = 1, options = {}, onUpdate = () => {}, now = defaultNow, signal } = {},
+  { createClient, workers = 1, options = {}, onUpdate = () => {}, now = defaultNow, signal, training = [] } = {},
 ) {
+  for (const t of training) if (!t.bytes && t.load) t.bytes = await t.load();
   const queue = entries.filter((e) => e.status === 'queued');
   const lanes = Math.max(1, Math.min(Math.floor(workers) || 1, queue.length));
   const live = new Set();
@@ -115,6 +120,8 @@ export async function runBatch(
       // the core's report and summary line name the file by its path in
       // the batch, and its output by its name in the zip
       const context = { file: entry.path, output: filledName(entry.name, opened.trial.extension, entry.stem) };
+      const trainOn = training.filter((t) => t !== entry && t.bytes);
+      if (trainOn.length) context.training = trainOn.map((t) => ({ name: t.path, bytes: t.bytes }));
       const filled = await client.fill(
         options,
         ({ done, total }) => {
@@ -200,4 +207,14 @@ export async function runBatch(
     failed: count('failed'),
     cancelled: count('cancelled'),
   };
+}
+
+// The entries again as they were before their fill, for another run (with
+// other training trials): every one that was read is queued again.
+export function requeue(entries) {
+  for (const e of entries) {
+    if (e.status === 'failed' && !e.bytes) continue; // refused or unreadable: stays failed
+    Object.assign(e, { status: 'queued', done: 0, total: 0, message: '', result: null, fillMs: null, wallMs: null });
+  }
+  return entries;
 }

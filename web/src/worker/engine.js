@@ -38,7 +38,8 @@ function safeCallback(onProgress) {
 
 // What names the trial in the core's report and summary line: {file (the
 // input's name), output (the filled file's name), alternatives (true: keep
-// every candidate's fill per gap, for a later review)}. The bindings take it
+// every candidate's fill per gap, for a later review), training (other trials
+// whose frames train the fill: [{name, bytes}])}. The bindings take it
 // as their last argument, always given (embind counts the arguments).
 function contextOf(context) {
   const c = context || {};
@@ -46,6 +47,9 @@ function contextOf(context) {
   if (typeof c.file === 'string') out.file = c.file;
   if (typeof c.output === 'string') out.output = c.output;
   if (c.alternatives === true) out.alternatives = true;
+  // Trials to train on (core fill_trained): [{name, bytes}].
+  if (Array.isArray(c.training))
+    out.training = c.training.map((t) => ({ name: String(t.name ?? ''), bytes: asBytes(t.bytes) }));
   return out;
 }
 

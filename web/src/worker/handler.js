@@ -75,6 +75,7 @@ export function createHandler(loadEngine) {
       file: typeof c.file === 'string' ? c.file : current.name || '',
       output: typeof c.output === 'string' ? c.output : '',
       alternatives: c.alternatives === true,
+      ...(Array.isArray(c.training) ? { training: c.training } : {}),
     };
   };
 
