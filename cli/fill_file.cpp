@@ -199,7 +199,10 @@ int fill_one(const std::string& in, const std::string& out, const std::string& r
   if (train) {
     const cli::FileId self = cli::identify(in);
     for (const TrainingFile& f : *train) {
-      if (cli::same_file(cli::identify(f.path), self)) continue;  // never trains on itself
+      if (cli::same_file(cli::identify(f.path), self)) {  // never trains on itself
+        if (train->size() == 1) warn(in + ": is its own only --train trial: filled without training");
+        continue;
+      }
       training.push_back({cli::base_name(f.path), &f.trial});
     }
   }

@@ -315,6 +315,20 @@ TEST_F(CliTrain, TrainNeedsAFileAndIsNeverOverwritten) {
   EXPECT_NE(over.out.find("refusing to overwrite a recording"), std::string::npos) << over.out;
 }
 
+TEST_F(CliTrain, ATrialIsNeverItsOwnTrainingTrial) {
+  const std::string in = gapped_trc();
+  const CliRun r = run_cli("fill " + in + " -o " + tmp_ + "/out.trc --report " + tmp_ +
+                           "/r.json --train " + in);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("is its own only --train trial: filled without training"),
+            std::string::npos)
+      << r.out;
+  std::ifstream rep(tmp_ + "/r.json");
+  std::stringstream json;
+  json << rep.rdbuf();
+  EXPECT_EQ(json.str().find("trained_on"), std::string::npos);
+}
+
 TEST_F(CliTrain, ABatchTrainsEachTrialOnTheOthersNotOnItself) {
   const Trial whole = synthetic_trial(1200, 8, 5);
   Trial a = crop(whole, 0, 600), b = crop(whole, 600, 600);
