@@ -58,22 +58,21 @@ void put(std::string& out, const char* begin, const char* end) {
 
 // Writes the decimal digits of k ending just before `end`, at least
 // `min_digits` of them (leading zeros); returns where they begin.
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
 char* write_digits(char* end, std::uint64_t k, int min_digits) {
-  static const char kPairs[] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-      "8081828384858687888990919293949596979899";
   char* p = end;
   while (k >= 100) {
-    const unsigned pair = static_cast<unsigned>(k % 100) * 2;
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * (k % 100), 2);
     k /= 100;
-    *--p = kPairs[pair + 1];
-    *--p = kPairs[pair];
   }
   if (k >= 10) {
-    const unsigned pair = static_cast<unsigned>(k) * 2;
-    *--p = kPairs[pair + 1];
-    *--p = kPairs[pair];
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * k, 2);
   } else {
     *--p = static_cast<char>('0' + k);
   }
@@ -167,18 +166,24 @@ bool append_fixed_portable(std::string& out, double value, int decimals) {
       if (rest > half || (rest == half && (n & 1) != 0)) ++n;
     }  // else |value| * 10^d < 2^116 / 2^128: rounds to 0
   }
+  // The digits from the last: the decimals, the point, the integer part.
   char buffer[64];
-  char* end = buffer + sizeof buffer;
-  char* begin = write_digits(end, n, decimals + 1);  // at least one digit before the point
-  if (decimals > 0) {
-    // Shift the integer part left by one to open the point.
-    char* point = end - decimals;
-    std::memmove(begin - 1, begin, static_cast<std::size_t>(point - begin));
-    --begin;
-    point[-1] = '.';
+  char* const end = buffer + sizeof buffer;
+  char* p = end;
+  int left = decimals;
+  for (; left >= 2; left -= 2) {
+    p -= 2;
+    std::memcpy(p, kDigitPairs + 2 * (n % 100), 2);
+    n /= 100;
   }
-  if (std::signbit(value)) out += '-';
-  put(out, begin, end);
+  if (left == 1) {
+    *--p = static_cast<char>('0' + n % 10);
+    n /= 10;
+  }
+  if (decimals > 0) *--p = '.';
+  p = write_digits(p, n, 1);
+  if (std::signbit(value)) *--p = '-';
+  put(out, p, end);
   return true;
 }
 
