@@ -7,8 +7,9 @@
 // Per file it times:
 //  parse      read_trial of the file's bytes;
 //  write      write_trial of the trial as read (every cell keeps its text);
-//  write filled  LKNE (balance) or every 7th coordinate (big) replaced by a
-//             value with no original text, as a fill leaves it;
+//  write filled  the trial with its gaps filled (the big trial's 30 gapped
+//             markers; the balance trial with LKNE deleted for its last 50 %):
+//             the cells missing in the file get formatted values;
 //  write fresh   the trial with no source text at all: every number formatted
 //             (the formatter's speed; what a C3D written as TRC or CSV costs).
 // MB/s = bytes of text (read or written) / best time. Prints the first run
@@ -132,18 +133,13 @@ void report(const char* file, const char* what, const Timing& t, int runs) {
   std::fflush(stdout);
 }
 
-// Replaces coordinates by values that have no text in the file (what a fill
-// does), `which` deciding per (frame, coordinate).
-template <class Which>
-Trial perturbed(const Trial& t, Which which) {
+// `t` with every missing sample given a value, as a fill leaves it: the
+// cells missing in the file get formatted text, the others keep theirs.
+Trial filled_in(const Trial& t, const Trial* values) {
   Trial out = t;
-  const std::size_t coords = out.num_markers() * 3;
-  for (std::size_t f = 0; f < out.num_frames(); ++f)
-    for (std::size_t k = 0; k < coords; ++k)
-      if (which(f, k)) {
-        double& v = out.xyz[f * coords + k];
-        if (!std::isnan(v)) v += 0.000123456789;
-      }
+  for (std::size_t i = 0; i < out.xyz.size(); ++i)
+    if (std::isnan(out.xyz[i]))
+      out.xyz[i] = values ? values->xyz[i] : 100.0 * std::sin(0.001 * static_cast<double>(i));
   return out;
 }
 
@@ -167,15 +163,25 @@ void bench_file(const char* name, const std::string& bytes, int runs, bool big) 
     };
   };
   report(name, "write", time_runs("write", runs, write(trial)), runs);
-  std::size_t lkne = trial.num_markers();
-  for (std::size_t m = 0; m < trial.num_markers(); ++m)
-    if (trial.markers[m] == "LKNE") lkne = m;
-  const std::size_t frames = trial.num_frames();
-  const Trial filled = big ? perturbed(trial, [](std::size_t, std::size_t k) { return k % 7 == 3; })
-                           : perturbed(trial, [&](std::size_t f, std::size_t k) {
-                               return k / 3 == lkne && f >= frames / 2;
-                             });
-  const char* filled_label = big ? "write filled (1/7 of cells)" : "write filled (LKNE last 50 %)";
+  // The balance trial has no gaps: LKNE deleted for its last 50 % (as the
+  // page's example), read back from its text, then filled with its values.
+  // The big trial has its own gaps (30 markers).
+  Trial filled;
+  if (big) {
+    filled = filled_in(trial, nullptr);
+  } else {
+    Trial gapped = trial;
+    std::size_t lkne = 0;
+    while (lkne + 1 < gapped.num_markers() && gapped.markers[lkne] != "LKNE") ++lkne;
+    for (std::size_t f = gapped.num_frames() / 2; f < gapped.num_frames(); ++f)
+      for (int a = 0; a < 3; ++a) gapped.at(f, lkne, a) = std::nan("");
+    Result<std::string> text = write_trial(gapped);
+    if (!text) die(text.error());
+    Result<Trial> reread = read_trial(*text);
+    if (!reread) die(reread.error());
+    filled = filled_in(*reread, &trial);
+  }
+  const char* filled_label = big ? "write filled (its gaps)" : "write filled (LKNE last 50 %)";
   report(name, filled_label, time_runs(filled_label, runs, write(filled)), runs);
   Trial fresh = trial;
   fresh.source = SourceInfo{};
