@@ -11,6 +11,9 @@
 //   gapless_bench_speed [RUNS] [--no-case3]
 //   gapless_bench_speed [--runs N] [--case 1,2,3] [--case3-file F.csv] [--json]
 //   gapless_bench_speed make-case3 OUT.csv
+//   gapless_bench_speed progress FILE [METHOD]   how often a fill reports its
+//       progress: updates, the longest wait between two (from the start to
+//       the end of the fill), the fill's time
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -191,13 +194,58 @@ int usage() {
       stderr,
       "usage: gapless_bench_speed [RUNS] [--no-case3]\n"
       "       gapless_bench_speed [--runs N] [--case 1,2,3] [--case3-file F.csv] [--json]\n"
-      "       gapless_bench_speed make-case3 OUT.csv\n");
+      "       gapless_bench_speed make-case3 OUT.csv\n"
+      "       gapless_bench_speed progress FILE [METHOD]\n");
   return 2;
 }
 
 }  // namespace
 
+// The progress a page or a batch shows: how long it can stall.
+int progress_report(const char* path, const char* method) {
+  std::FILE* in = std::fopen(path, "rb");
+  if (!in) return usage();
+  std::string bytes;
+  char buf[1 << 16];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, in)) > 0;) bytes.append(buf, n);
+  std::fclose(in);
+  Result<Trial> t = read_trial(bytes);
+  if (!t.ok()) {
+    std::fprintf(stderr, "%s\n", t.error().c_str());
+    return 1;
+  }
+  FillOptions o;
+  if (method && !parse_method(method, &o.method)) return usage();
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last = start;
+  double longest = 0;
+  std::string longest_at = "the first update";
+  int updates = 0, final_done = 0, final_total = 0;
+  Result<FillReport> r = fill(*t, o, [&](int done, int total, const std::string& what) {
+    const Clock::time_point now = Clock::now();
+    const double wait = std::chrono::duration<double>(now - last).count();
+    if (wait > longest) longest = wait, longest_at = what;
+    last = now;
+    ++updates;
+    final_done = done, final_total = total;
+  });
+  const Clock::time_point end = Clock::now();
+  const double tail = std::chrono::duration<double>(end - last).count();
+  if (tail > longest) longest = tail, longest_at = "the end of the fill";
+  if (!r.ok()) {
+    std::fprintf(stderr, "%s\n", r.error().c_str());
+    return 1;
+  }
+  std::printf("%s (%s): %d updates (last %d of %d), longest wait %.2f s (before %s), fill %.2f s\n",
+              path, method_name(o.method), updates, final_done, final_total, longest,
+              longest_at.c_str(), std::chrono::duration<double>(end - start).count());
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 2 && std::string(argv[1]) == "progress")
+    return progress_report(argv[2], argc > 3 ? argv[3] : nullptr);
   if (argc > 2 && std::string(argv[1]) == "make-case3") {
     const Trial t = case3();
     std::FILE* out = std::fopen(argv[2], "wb");

@@ -258,11 +258,36 @@ TEST(AutoTrust, ProgressMovesPerMarkerAndCandidateAndEndsAtItsTotal) {
     steps.push_back({done, total});
   });
   ASSERT_TRUE(r.ok());
-  const int total = 3 * 7 + 2 + 3;  // 3 markers x 7 candidates, 2 fills, 3 choices
-  ASSERT_EQ(steps.size(), static_cast<size_t>(total));
+  // 3 markers x 7 candidates, then 3 steps each for the pca fill, the local
+  // fill and the choice.
+  const int total = 3 * 7 + 3 * 3;
+  ASSERT_GE(steps.size(), static_cast<size_t>(3 * 7 + 3));
   for (size_t k = 0; k < steps.size(); ++k) {
     EXPECT_EQ(steps[k].second, total);
-    EXPECT_EQ(steps[k].first, static_cast<int>(k) + 1);
+    if (k < 3 * 7) EXPECT_EQ(steps[k].first, static_cast<int>(k) + 1) << "validation steps";
+    if (k > 0) EXPECT_GE(steps[k].first, steps[k - 1].first) << "progress never goes back";
+  }
+  EXPECT_EQ(steps.back().first, total);
+}
+
+TEST(AutoTrust, ASingleMethodReportsItsValidationAndItsFillOnOneScale) {
+  Trial t = synthetic_trial(600, 10, 3);
+  punch(t, 1, 100, 160);
+  punch(t, 4, 300, 340);
+  for (Method m : {Method::Pca, Method::Local, Method::Rigid}) {
+    Trial w = t;
+    std::vector<std::pair<int, int>> steps;
+    FillOptions o;
+    o.method = m;
+    o.validate = true;
+    ASSERT_TRUE(fill(w, o, [&](int done, int total, const std::string&) {
+                  steps.push_back({done, total});
+                }).ok());
+    ASSERT_GE(steps.size(), 3u) << method_name(m) << ": 2 validation steps and the fill";
+    EXPECT_EQ(steps[0], std::make_pair(1, 4)) << method_name(m);
+    EXPECT_EQ(steps[1], std::make_pair(2, 4)) << method_name(m);
+    for (size_t k = 1; k < steps.size(); ++k) EXPECT_GE(steps[k].first, steps[k - 1].first);
+    EXPECT_EQ(steps.back(), std::make_pair(4, 4)) << method_name(m);
   }
 }
 

@@ -206,10 +206,21 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   for (const Gap& g : gaps)
     if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
   // One progress scale for all of auto: the validation (a step per marker
-  // and candidate), the pca and the local fill of the real gaps, then the
-  // choice (a step per marker).
-  const int validation_steps = static_cast<int>(gapped.size() * methods.size());
-  const int total = validation_steps + 2 + static_cast<int>(gapped.size());
+  // and candidate), the pca and the local fill of the real gaps (a step per
+  // marker each, reported as they go), then the choice (a step per marker).
+  const int markers = static_cast<int>(gapped.size());
+  const int validation_steps = markers * static_cast<int>(methods.size());
+  const int total = validation_steps + 3 * markers;
+  // A part's own progress (done of its total) as `span` steps from `base`.
+  auto part = [&](int base, int span) {
+    return ProgressFn([&progress, base, span, total](int done, int of, const std::string& what) {
+      progress(base + (of > 0 ? static_cast<int>(static_cast<long long>(done) * span / of) : span),
+               total, what);
+    });
+  };
+  const ProgressFn pca_progress = progress ? part(validation_steps, markers) : ProgressFn();
+  const ProgressFn local_progress =
+      progress ? part(validation_steps + markers, markers) : ProgressFn();
   ProgressFn validation_progress;
   if (progress)
     validation_progress = [&](int done, int, const std::string& what) {
@@ -220,17 +231,18 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   const Trial original = coordinates_only(trial);
   // The PCA fills every gap of a marker at once: run it once, use it per gap.
   Trial pca = coordinates_only(trial);
-  const std::vector<std::string> pca_reason = apply_method(Method::Pca, pca, pca, gaps, opt, stats, {true});
-  if (progress) progress(validation_steps + 1, total, "pca fill of the gaps");
+  const std::vector<std::string> pca_reason =
+      apply_method(Method::Pca, pca, pca, gaps, opt, stats, {true, nullptr, &pca_progress});
+  if (progress) progress(validation_steps + markers, total, "pca fill of the gaps");
   // So does local (one PCA per marker and segment).
   Trial local = coordinates_only(trial);
   const std::vector<std::string> local_reason =
-      apply_method(Method::Local, original, local, gaps, opt, stats, {true});
-  if (progress) progress(validation_steps + 2, total, "local fill of the gaps");
+      apply_method(Method::Local, original, local, gaps, opt, stats, {true, nullptr, &local_progress});
+  if (progress) progress(validation_steps + 2 * markers, total, "local fill of the gaps");
   int chosen_markers = 0;
   auto marker_done = [&](size_t i) {
     if (progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gaps[i].marker))
-      progress(validation_steps + 2 + ++chosen_markers, total,
+      progress(validation_steps + 2 * markers + ++chosen_markers, total,
                "choice per gap: " + trial.markers[gaps[i].marker]);
   };
   Trial scratch = coordinates_only(trial);

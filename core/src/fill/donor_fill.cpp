@@ -192,7 +192,8 @@ std::string fill_pattern(const Trial& t, Trial& dst, const Gap& gap, const Donor
 
 std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vector<Gap>& gaps,
                                     const FillOptions& opt, const DonorStats& s,
-                                    const std::vector<const std::vector<char>*>& allowed) {
+                                    const std::vector<const std::vector<char>*>& allowed,
+                                    const ProgressFn& progress) {
   std::vector<std::string> out(gaps.size());
   const int frames = static_cast<int>(t.num_frames()), markers = static_cast<int>(t.num_markers());
   // Gaps grouped by (marker, donors): each group is one PCA in one frame.
@@ -227,7 +228,11 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
   local.markers = t.markers;
   local.units = t.units;
   local.rate = t.rate;
+  int groups_done = 0;
   for (const auto& [key, members] : groups) {
+    if (progress && groups_done > 0)
+      progress(groups_done, static_cast<int>(groups.size()), t.markers[key[3]] + " (local)");
+    ++groups_done;
     const int g = key[3];
     // The trial in this segment's frame, over the frames where the segment
     // is measured and not degenerate (row r of `local` is frame rows[r]).
@@ -287,6 +292,8 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
       }
     }
   }
+  if (progress && !groups.empty())
+    progress(groups_done, static_cast<int>(groups.size()), "local");
   for (const auto& [k, p] : writes)
     for (int a = 0; a < 3; ++a) dst.xyz[k * 3 + a] = p[a];
   return out;

@@ -47,8 +47,10 @@ std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const Don
 // before the PCA sees the data. Gaps (of any markers) that get the same
 // segment share one PCA. `allowed[i]` (optional, may be null) restricts the
 // donors of gaps[i]. Returns, per gap, "" or the reason it was not filled.
+// `progress` (optional) is called after each segment group.
 std::vector<std::string> fill_local(const Trial& src, Trial& dst, const std::vector<Gap>& gaps,
                                     const FillOptions& options, const DonorStats& stats,
-                                    const std::vector<const std::vector<char>*>& allowed = {});
+                                    const std::vector<const std::vector<char>*>& allowed = {},
+                                    const ProgressFn& progress = nullptr);
 
 }  // namespace gapless

@@ -105,33 +105,52 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
   const FillChecks checks = fill_checks(trial, gapped);
 
   std::vector<std::vector<MethodScore>> scores;
-  if (options.validate && method != Method::Auto && method != Method::Pca2013 &&
-      !(method == Method::Pca && options.strategy == Strategy::R1))
-    // Blend is scored from the pca and local fills of the same simulated gaps.
-    scores = method == Method::Blend
-                 ? self_validate(trial, gaps, {Method::Pca, Method::Local, Method::Blend},
-                                 options, stats, false, nullptr)
-                 : self_validate(trial, gaps, {method}, options, stats, false, nullptr);
+  const bool validated = options.validate && method != Method::Auto &&
+                         method != Method::Pca2013 &&
+                         !(method == Method::Pca && options.strategy == Strategy::R1);
+  // A single method's progress: its validation (a step per marker and
+  // candidate), then its fill (the method's own steps, scaled to one per
+  // marker), on one scale. Without validation the fill's steps as they are.
+  const std::vector<Method> candidates =
+      method == Method::Blend ? std::vector<Method>{Method::Pca, Method::Local, Method::Blend}
+                              : std::vector<Method>{method};
+  const int markers = static_cast<int>(gapped.size());
+  const int validation_steps = validated ? markers * static_cast<int>(candidates.size()) : 0;
+  ProgressFn validation_progress, fill_progress = progress;
+  if (progress && validated) {
+    const int total = validation_steps + markers;
+    validation_progress = [&progress, total](int done, int, const std::string& what) {
+      progress(done, total, what);
+    };
+    fill_progress = [&progress, validation_steps, markers, total](int done, int of,
+                                                                  const std::string& what) {
+      progress(validation_steps +
+                   (of > 0 ? static_cast<int>(static_cast<long long>(done) * markers / of) : markers),
+               total, what);
+    };
+  }
+  // Blend is scored from the pca and local fills of the same simulated gaps.
+  if (validated)
+    scores = self_validate(trial, gaps, candidates, options, stats, false, validation_progress);
 
   if (method == Method::Auto) {
     Result<FillReport> r = fill_auto(trial, options, gaps, stats, progress);
     if (!r) return r;
     report = std::move(*r);
   } else if (method == Method::Pca || method == Method::Pca2013) {
-    Result<int> r = pca_fill(trial, options, gaps, report, progress);
+    Result<int> r = pca_fill(trial, options, gaps, report, fill_progress);
     if (!r) return make_error(r.error());
     std::sort(report.gaps.begin(), report.gaps.end(), [](const GapResult& a, const GapResult& b) {
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker : a.gap.start < b.gap.start;
     });
   } else if (method == Method::Local || method == Method::Blend) {
     const Trial original = coordinates_only(trial);
+    const ProgressFn* as_it_goes = method == Method::Local && fill_progress ? &fill_progress : nullptr;
     const std::vector<std::string> reasons =
-        apply_method(method, original, trial, gaps, options, stats);
+        apply_method(method, original, trial, gaps, options, stats, {false, nullptr, as_it_goes});
     for (size_t i = 0; i < gaps.size(); ++i)
       report.gaps.push_back(result_for(gaps[i], method, reasons[i]));
-    if (progress)
-      progress(static_cast<int>(gapped.size()), static_cast<int>(gapped.size()),
-               "all gapped markers");
+    if (fill_progress) fill_progress(markers, markers, "all gapped markers");
   } else {
     const Trial original = coordinates_only(trial);
     int done = 0;
@@ -139,8 +158,8 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
       const Gap& gap = gaps[i];
       report.gaps.push_back(
           result_for(gap, method, apply_method(method, original, trial, {gap}, options, stats)[0]));
-      if (progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gap.marker))
-        progress(++done, static_cast<int>(gapped.size()), trial.markers[gap.marker]);
+      if (fill_progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gap.marker))
+        fill_progress(++done, markers, trial.markers[gap.marker]);
     }
   }
   for (size_t i = 0; i < report.gaps.size(); ++i) {

@@ -33,7 +33,8 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
         markers.push_back(g.marker);
     FillReport r;
     for (int m : markers) {
-      Result<int> ok = pca_fill(dst, o, gaps, r, nullptr, markers.size() == 1 ? m : -1);
+      Result<int> ok = pca_fill(dst, o, gaps, r, run.progress ? *run.progress : ProgressFn(),
+                                markers.size() == 1 ? m : -1);
       if (!ok) {
         for (std::string& reason : out) reason = ok.error();
         return out;
@@ -68,7 +69,8 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
   }
   if (method == Method::Local) {
     out = fill_local(src, dst, gaps, opt, stats,
-                     std::vector<const std::vector<char>*>(gaps.size(), allowed));
+                     std::vector<const std::vector<char>*>(gaps.size(), allowed),
+                     run.progress ? *run.progress : ProgressFn());
     if (opt.blend)
       for (size_t i = 0; i < gaps.size(); ++i)
         if (out[i].empty()) blend_borders(src, dst, gaps[i]);

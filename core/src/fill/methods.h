@@ -18,6 +18,8 @@ struct MethodRun {
   bool pca_blended = false;
   // Donor markers the method may use (per marker, 1 = allowed); null = all.
   const std::vector<char>* allowed_donors = nullptr;
+  // pca and local: called as they go (per marker, per segment group).
+  const ProgressFn* progress = nullptr;
 };
 
 // One method applied to `gaps` of `src`, written into `dst`: returns, per gap,
