@@ -176,17 +176,20 @@ describe('warnings and the ceiling on the page (issue 12)', () => {
     try {
       expect(await openFile(b.page, chosen)).toMatch(/^Opened /);
       expect(await fill(b.page)).toMatch(/filled$/);
-      const { warnings, markers } = await b.page.evaluate(() => ({
+      const { warnings, markers, frameNumbers } = await b.page.evaluate(() => ({
         warnings: window.gapless.state.filled.report.warnings,
         markers: window.gapless.state.trial.markers,
+        frameNumbers: Array.from(window.gapless.state.trial.frameNumbers ?? []),
       }));
+      // warnings name the file's own frame numbers; rows carry 0-based starts
+      const fileFrame = (f) => (frameNumbers.length ? frameNumbers[f] : f + 1);
       const named = warnings.filter((w) => / frames \d+-\d+: /.test(w));
       expect(named.length).toBeGreaterThan(0);
       const rows = await tableRows(b.page);
       const byKey = await marks(b.page);
       for (const w of named) {
         const [, name, start, text] = w.match(/^(.*) frames (\d+)-\d+: (.*)$/);
-        const row = rows.find((r) => markers[r.marker] === name && r.start === Number(start));
+        const row = rows.find((r) => markers[r.marker] === name && fileFrame(r.start) === Number(start));
         expect(row, w).toBeTruthy();
         expect(row.warnings).toContain(`⚠ ${text}`);
         expect(row.error).not.toBe('good');
