@@ -188,7 +188,8 @@ describe('units, frames and the report', () => {
       ]);
       expect(await waitForBatch(b.page, before)).toMatchObject({ state: 'done', done: '2' });
       const head = await b.page.$$eval('[data-testid=batch-table] thead th', (ths) => ths.map((th) => th.textContent));
-      expect(head.at(-1)).toBe('Expected error');
+      const col = head.indexOf('Expected error');
+      expect(col).toBeGreaterThan(0);
       const rows = await b.page.$$eval('[data-testid=batch-table] tbody tr', (trs) =>
         trs.map((tr) => Array.from(tr.cells, (td) => td.textContent)),
       );
@@ -197,7 +198,7 @@ describe('units, frames and the report', () => {
         // the summary line's mean expected error (mm) and units, as the core wrote them
         const cells = line.trim().split(',');
         expect(cells[7]).toBe('m');
-        expect(rows[i][6]).toBe(`${Number(cells[6]).toFixed(2)} mm`);
+        expect(rows[i][col]).toBe(`${Number(cells[6]).toFixed(2)} mm`);
         expect(Number(cells[6])).toBeGreaterThan(0.01);
       }
       expect(b.errors).toEqual([]);

@@ -103,7 +103,10 @@ describe('names and gap rows', () => {
         },
       ],
       warnings: [
-        'B frames 2-4: filled samples lie more than one range of motion outside the measured range; check this gap',
+        // the file's frame numbers (this trial counts from 11), as the core names gaps
+        'B frames 13-15: filled samples lie more than one range of motion outside the measured range; check this gap',
+        // the 0-based start and end are not how the report names a gap
+        'B frames 2-4: not this gap',
       ],
       filledCount: 1,
       unfilledCount: 1,

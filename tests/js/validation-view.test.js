@@ -105,10 +105,12 @@ describe('gap colour from the report (issue 12)', () => {
 
   it("the report's warnings that name the gap belong to it, once", () => {
     const g = gap({ gapWarnings: ['filled samples lie more than one range of motion outside the measured range'] });
+    // gap() is frames 10-19 from 0: the file's frames 11-20 when it has no frame numbers
     const reportWarnings = [
-      'M frames 10-19: filled samples lie more than one range of motion outside the measured range; check this gap',
+      'M frames 11-20: filled samples lie more than one range of motion outside the measured range; check this gap',
+      'M frames 10-19: the 0-based frames, not how the core names this gap',
       'M frames 30-39: something else',
-      'N frames 10-19: another marker',
+      'N frames 11-20: another marker',
     ];
     expect(gapWarnings(g, { reportWarnings, markerName: 'M' })).toEqual([
       'filled samples lie more than one range of motion outside the measured range; check this gap',
@@ -117,6 +119,12 @@ describe('gap colour from the report (issue 12)', () => {
     expect(c.key).toBe('fair');
     expect(c.warnings.length).toBe(1);
     expect(gapWarnings(gap(), { reportWarnings, markerName: 'N' })).toEqual(['another marker']);
+    // a file numbered from 480: the report names the gap 490-499
+    const named = ['M frames 490-499: numbered by the file'];
+    expect(gapWarnings(gap(), { reportWarnings: named, markerName: 'M', frames: [490, 499] })).toEqual([
+      'numbered by the file',
+    ]);
+    expect(gapWarnings(gap(), { reportWarnings: named, markerName: 'M' })).toEqual([]);
   });
 });
 

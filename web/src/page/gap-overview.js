@@ -34,6 +34,7 @@ export class GapOverview {
     this.rows = [];
     this.marks = new Map();
     this.numFrames = numFrames;
+    this.frameNumbers = frameNumbers;
     this.markerNames = markers;
     const byMarker = markers.map(() => []);
     gaps.forEach((g, index) => byMarker[g.marker].push({ ...g, index }));
@@ -83,7 +84,8 @@ export class GapOverview {
     for (const g of reportGaps) {
       const mark = this.marks.get(`${g.marker}:${g.start}`);
       if (!mark) continue;
-      const c = classifyGap(g, mmPerUnit, { reportWarnings, markerName: markers[g.marker], limitMm });
+      const frames = [g.start, g.end].map((f) => fileFrame(this.frameNumbers, this.numFrames, f));
+      const c = classifyGap(g, mmPerUnit, { reportWarnings, markerName: markers[g.marker], frames, limitMm });
       counts[c.key]++;
       mark.classList.toggle('filled', !!g.filled);
       mark.classList.toggle('unfilled', !g.filled);

@@ -191,7 +191,12 @@ export class GapTables {
       ...order.map((i) => {
         const r = rows[i];
         const g = report.gaps[i];
-        const c = classifyGap(g, scale, { reportWarnings: report.warnings, markerName: r.marker, limitMm });
+        const c = classifyGap(g, scale, {
+          reportWarnings: report.warnings,
+          markerName: r.marker,
+          frames: [r.firstFrame, r.lastFrame],
+          limitMm,
+        });
         const tr = document.createElement('tr');
         tr.className = `${r.filled ? 'ok' : 'bad'} err-${c.key}`;
         tr.tabIndex = 0;

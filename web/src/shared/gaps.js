@@ -38,18 +38,22 @@ export function expectedErrorMm(gap, mmPerUnit = 1) {
 
 // The report-level warnings that name a gap ("<marker> frames <start>-<end>:
 // ...", 0-based frames, as the core writes them), their text after the name.
-function reportWarningsFor(gap, reportWarnings, markerName) {
+// The report names a gap by the file's frame numbers (`frames`: [first,
+// last]; by default start + 1 and end + 1, the core's numbering when the file
+// has none), never by the 0-based start and end.
+function reportWarningsFor(gap, reportWarnings, markerName, frames) {
   if (markerName == null) return [];
-  const prefix = `${markerName} frames ${gap.start}-${gap.end}: `;
+  const [first, last] = frames || [gap.start + 1, gap.end + 1];
+  const prefix = `${markerName} frames ${first}-${last}: `;
   return (reportWarnings || []).filter((w) => String(w).startsWith(prefix)).map((w) => String(w).slice(prefix.length));
 }
 
 // Every warning about a gap: its own (gapWarnings) and the report's that
 // name it, each once (a report warning that only repeats a gap warning,
 // e.g. with "; check this gap" added, is kept in its longer form).
-export function gapWarnings(gap, { reportWarnings = [], markerName = null } = {}) {
+export function gapWarnings(gap, { reportWarnings = [], markerName = null, frames = null } = {}) {
   const own = (gap.gapWarnings || []).map(String);
-  const named = reportWarningsFor(gap, reportWarnings, markerName);
+  const named = reportWarningsFor(gap, reportWarnings, markerName, frames);
   const out = own.filter((w) => !named.some((n) => n !== w && n.startsWith(w)));
   for (const n of named) if (!out.includes(n)) out.push(n);
   return out;
@@ -68,8 +72,12 @@ export function reasonText(reason) {
 // tooltip), warnings}. `reportWarnings` and `markerName` attach the report's
 // warnings that name this gap; `limitMm` (the fill's maxExpectedErrorMm):
 // a filled gap expected over it is red.
-export function classifyGap(gap, mmPerUnit = 1, { reportWarnings = [], markerName = null, limitMm = null } = {}) {
-  const warnings = gapWarnings(gap, { reportWarnings, markerName });
+export function classifyGap(
+  gap,
+  mmPerUnit = 1,
+  { reportWarnings = [], markerName = null, frames = null, limitMm = null } = {},
+) {
+  const warnings = gapWarnings(gap, { reportWarnings, markerName, frames });
   const withWarnings = (text) => (warnings.length ? `${text} · warning: ${warnings.join(' · warning: ')}` : text);
   if (!gap.filled) {
     const key = gap.overLimit ? 'held' : 'poor';
@@ -164,13 +172,15 @@ export function gapRows(trial, report, coreReport = null) {
     const c = core[i] && core[i].start === g.start && core[i].end === g.end ? core[i] : null;
     const e = expectedErrorMm(g, scale);
     const frames = g.end - g.start + 1;
+    const firstFrame = c ? c.first_frame : fileFrame(trial.frameNumbers, trial.numFrames, g.start);
+    const lastFrame = c ? c.last_frame : fileFrame(trial.frameNumbers, trial.numFrames, g.end);
     return {
       marker: trial.markers[g.marker],
       markerIndex: g.marker,
       start: g.start,
       end: g.end,
-      firstFrame: c ? c.first_frame : fileFrame(trial.frameNumbers, trial.numFrames, g.start),
-      lastFrame: c ? c.last_frame : fileFrame(trial.frameNumbers, trial.numFrames, g.end),
+      firstFrame,
+      lastFrame,
       frames,
       seconds: rate ? round(frames / rate) : null,
       method: g.method,
@@ -179,7 +189,11 @@ export function gapRows(trial, report, coreReport = null) {
       filled: !!g.filled,
       expectedMeanMm: e ? e.mean : null,
       expectedMaxMm: e && Number.isFinite(e.max) ? e.max : null,
-      warnings: gapWarnings(g, { reportWarnings: report.warnings, markerName: trial.markers[g.marker] }),
+      warnings: gapWarnings(g, {
+        reportWarnings: report.warnings,
+        markerName: trial.markers[g.marker],
+        frames: [firstFrame, lastFrame],
+      }),
       overLimit: !!g.overLimit,
       heldMethod: g.heldMethod || null,
       heldExpectedMm: g.overLimit ? heldExpectedMm(g) : null,
