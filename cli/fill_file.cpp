@@ -32,15 +32,16 @@ void warn(const std::string& message) {
   std::cerr << "gapless: warning: " << message << "\n";
 }
 
-bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, int* code) {
+bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, int* code,
+                const std::string& flag) {
   std::string bytes, error;
   if (!cli::read_input_bytes(path, &bytes, &error)) {
-    *code = fail(kBadInput, error);
+    *code = fail(kBadInput, flag + error);
     return false;
   }
   Result<Trial> r = read_trial(bytes, read);
   if (!r) {
-    *code = fail(kBadInput, path + ": " + r.error());
+    *code = fail(kBadInput, flag + path + ": " + r.error());
     return false;
   }
   *trial = std::move(*r);
@@ -51,18 +52,9 @@ bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, 
 bool read_training(const std::vector<std::string>& paths, const ReadOptions& read,
                    std::vector<TrainingFile>* out, int* code) {
   for (const std::string& path : paths) {
-    std::string bytes, error;
-    if (!cli::read_input_bytes(path, &bytes, &error)) {
-      *code = fail(kBadInput, "--train " + error);
-      return false;
-    }
-    Result<Trial> r = read_trial(bytes, read);
-    if (!r) {
-      *code = fail(kBadInput, "--train " + path + ": " + r.error());
-      return false;
-    }
-    for (const std::string& w : r->warnings) warn(path + ": " + w);
-    out->push_back({path, std::move(*r)});
+    Trial t;
+    if (!read_input(path, read, &t, code, "--train ")) return false;
+    out->push_back({path, std::move(t)});
   }
   return true;
 }

@@ -22,7 +22,9 @@ constexpr int kOk = 0, kBadInput = 1, kUsage = 2, kUnfilled = 3;
 int fail(int code, const std::string& message);
 void warn(const std::string& message);  // "gapless: warning: MESSAGE"
 
-bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, int* code);
+// `flag` ("--train ", say) goes before the message of a file that cannot be read.
+bool read_input(const std::string& path, const ReadOptions& read, Trial* trial, int* code,
+                const std::string& flag = "");
 
 // Per gap, then the expected error against gap length per method.
 void print_summary(const Trial& t, const FillReport& r);

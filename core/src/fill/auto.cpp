@@ -200,7 +200,8 @@ std::string unfilled_reason(const std::vector<Candidate>& cs) {
 }  // namespace
 
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::vector<Gap>& gaps,
-                             const DonorStats& stats, const ProgressFn& progress) {
+                             const DonorStats& stats, const FillChecks& checks,
+                             const ProgressFn& progress) {
   const std::vector<Method>& methods = auto_candidates();
   std::vector<int> gapped;
   for (const Gap& g : gaps)
@@ -211,21 +212,10 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
   const int markers = static_cast<int>(gapped.size());
   const int validation_steps = markers * static_cast<int>(methods.size());
   const int total = validation_steps + 3 * markers;
-  // A part's own progress (done of its total) as `span` steps from `base`.
-  auto part = [&](int base, int span) {
-    return ProgressFn([&progress, base, span, total](int done, int of, const std::string& what) {
-      progress(base + (of > 0 ? static_cast<int>(static_cast<long long>(done) * span / of) : span),
-               total, what);
-    });
-  };
-  const ProgressFn pca_progress = progress ? part(validation_steps, markers) : ProgressFn();
+  const ProgressFn validation_progress = progress_part(progress, 0, validation_steps, total);
+  const ProgressFn pca_progress = progress_part(progress, validation_steps, markers, total);
   const ProgressFn local_progress =
-      progress ? part(validation_steps + markers, markers) : ProgressFn();
-  ProgressFn validation_progress;
-  if (progress)
-    validation_progress = [&](int done, int, const std::string& what) {
-      progress(done, total, what);
-    };
+      progress_part(progress, validation_steps + markers, markers, total);
   const std::vector<std::vector<MethodScore>> scores =
       self_validate(trial, gaps, methods, opt, stats, true, validation_progress);
   const Trial original = coordinates_only(trial);
@@ -251,7 +241,6 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
 
   FillReport report;
   BodyReachCache reach_cache;
-  const FillChecks checks = fill_checks(original, gapped);
   for (size_t i = 0; i < gaps.size(); ++i) {
     const Gap& gap = gaps[i];
     std::vector<Candidate> cs;

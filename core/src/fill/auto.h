@@ -15,11 +15,15 @@
 #include <vector>
 
 #include "donor_fill.h"
+#include "fill_checks.h"
 #include "gapless/fill.h"
 
 namespace gapless {
 
+// `checks`: fill_checks of the trial before the fill (fill.cpp computes them
+// once for auto's choice and for the checks after it).
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& options, const std::vector<Gap>& gaps,
-                             const DonorStats& stats, const ProgressFn& progress);
+                             const DonorStats& stats, const FillChecks& checks,
+                             const ProgressFn& progress);
 
 }  // namespace gapless

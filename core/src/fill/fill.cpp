@@ -116,25 +116,16 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
                               : std::vector<Method>{method};
   const int markers = static_cast<int>(gapped.size());
   const int validation_steps = validated ? markers * static_cast<int>(candidates.size()) : 0;
-  ProgressFn validation_progress, fill_progress = progress;
-  if (progress && validated) {
-    const int total = validation_steps + markers;
-    validation_progress = [&progress, total](int done, int, const std::string& what) {
-      progress(done, total, what);
-    };
-    fill_progress = [&progress, validation_steps, markers, total](int done, int of,
-                                                                  const std::string& what) {
-      progress(validation_steps +
-                   (of > 0 ? static_cast<int>(static_cast<long long>(done) * markers / of) : markers),
-               total, what);
-    };
-  }
+  const int total = validation_steps + markers;
+  const ProgressFn validation_progress = progress_part(progress, 0, validation_steps, total);
+  const ProgressFn fill_progress =
+      validated ? progress_part(progress, validation_steps, markers, total) : progress;
   // Blend is scored from the pca and local fills of the same simulated gaps.
   if (validated)
     scores = self_validate(trial, gaps, candidates, options, stats, false, validation_progress);
 
   if (method == Method::Auto) {
-    Result<FillReport> r = fill_auto(trial, options, gaps, stats, progress);
+    Result<FillReport> r = fill_auto(trial, options, gaps, stats, checks, progress);
     if (!r) return r;
     report = std::move(*r);
   } else if (method == Method::Pca || method == Method::Pca2013) {

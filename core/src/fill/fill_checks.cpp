@@ -107,16 +107,6 @@ void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* j
   if (!gap.at_end) *jump_end = step(gap.end, gap.end + 1);
 }
 
-bool leaves_range(const FillChecks& c, int m, const std::vector<double>& xyz) {
-  for (size_t i = 0; i < xyz.size(); ++i) {
-    const int a = static_cast<int>(i % 3);
-    const double lo = c.lo[m * 3 + a], hi = c.hi[m * 3 + a];
-    const double rom = hi - lo, v = xyz[i];
-    if (std::isfinite(rom) && (v < lo - rom || v > hi + rom)) return true;
-  }
-  return false;
-}
-
 double range_excess(const FillChecks& c, int m, const std::vector<double>& xyz) {
   const size_t n = xyz.size() / 3;
   double sum = 0;
@@ -155,7 +145,7 @@ bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap) {
   std::vector<double> xyz;
   for (int f = gap.start; f <= gap.end; ++f)
     for (int a = 0; a < 3; ++a) xyz.push_back(t.at(f, gap.marker, a));
-  return leaves_range(c, gap.marker, xyz);
+  return range_excess(c, gap.marker, xyz) > 0;  // some sample outside the box
 }
 
 BodyCheck body_check(const Trial& t, const Gap& gap, double mm_per_unit,

@@ -43,11 +43,9 @@ void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* j
 // Whether a filled sample of `gap` in `t` lies farther than one range of
 // motion outside the marker's measured range, on some axis.
 bool leaves_range(const Trial& t, const FillChecks& c, const Gap& gap);
-// The same for a fill of marker `m` given as x, y, z per frame.
-bool leaves_range(const FillChecks& c, int m, const std::vector<double>& xyz);
-// How far such a fill lies outside that box (the measured range widened by
-// one range of motion on each side): the mean over its samples of the
-// distance to the box, 0 inside it (file units).
+// How far a fill of marker `m` (x, y, z per frame) lies outside that box
+// (the measured range widened by one range of motion on each side): the mean
+// over its samples of the distance to the box, 0 inside it (file units).
 double range_excess(const FillChecks& c, int m, const std::vector<double>& xyz);
 
 // Every simulated gap lies inside the marker's measured range, so validation

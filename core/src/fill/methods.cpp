@@ -17,6 +17,14 @@ Trial coordinates_only(const Trial& t) {
 }
 
 
+ProgressFn progress_part(const ProgressFn& progress, int base, int span, int total) {
+  if (!progress) return nullptr;
+  return [&progress, base, span, total](int done, int of, const std::string& what) {
+    progress(base + (of > 0 ? static_cast<int>(static_cast<long long>(done) * span / of) : span),
+             total, what);
+  };
+}
+
 std::vector<std::string> apply_method(Method method, const Trial& src, Trial& dst,
                                       const std::vector<Gap>& gaps, const FillOptions& opt,
                                       const DonorStats& stats, const MethodRun& run) {

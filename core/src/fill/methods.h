@@ -29,6 +29,11 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
                                       const std::vector<Gap>& gaps, const FillOptions& options,
                                       const DonorStats& stats, const MethodRun& run = {});
 
+// A part of a fill on the whole fill's progress scale: the part's own
+// progress (done of its total) as `span` steps after `base`, of `total`.
+// Empty when `progress` is.
+ProgressFn progress_part(const ProgressFn& progress, int base, int span, int total);
+
 // Only the coordinates, names, units and rate: what the fills read and write.
 Trial coordinates_only(const Trial& trial);
 
