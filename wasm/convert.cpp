@@ -98,6 +98,7 @@ val report_value(const FillReport& report, double mm) {
       score.set("meanErrorMm", e.mean_error * mm);
       score.set("maxErrorMm", e.max_error * mm);
       score.set("extrapolated", e.extrapolated);
+      score.set("harder", e.harder);
       score.set("note", e.note);
       expected.call<void>("push", score);
     }

@@ -81,7 +81,8 @@ void write_gap(Text& s, const Trial& t, const GapResult& g, double mm, bool trai
         << ",\"max_error\":" << json_number(std::round(e.max_error * mm * 1e4) / 1e4 / mm)
         << ",\"mean_error_mm\":" << rounded(e.mean_error * mm, 4)
         << ",\"max_error_mm\":" << rounded(e.max_error * mm, 4) << ",\"simulated\":" << e.simulated
-        << ",\"length\":" << e.length << ",\"extrapolated\":" << (e.extrapolated ? "true" : "false");
+        << ",\"length\":" << e.length << ",\"extrapolated\":" << (e.extrapolated ? "true" : "false")
+        << ",\"harder\":" << rounded(e.harder, 3);
     if (!e.note.empty()) s << ",\"note\":" << json_string(e.note);
     s << "}";
   }

@@ -109,6 +109,59 @@ TEST(AutoTrust, ASimulatedGapIsAsHardAsItsRealGap) {
   EXPECT_LT(g.expected_mean, actual * 3) << "expected " << g.expected_mean << ", actual " << actual;
 }
 
+TEST(AutoTrust, AGapOverTheTrialsHardestFramesExpectsWhatTheyMove) {
+  // The body turns about a vertical axis (distances kept): slowly, over
+  // most of the trial, and in a fast shake over its first 40 frames, over
+  // which one marker is missing. No stretch of its measured frames moves as
+  // hard, so its simulated gaps (the first right beside the gap) are calm
+  // ones; the slow turn covers the same angles, so the fill stays in the
+  // measured range and keeps the segment: only the motion of the markers
+  // measured over the gap tells how hard it is. The estimate is scaled up by
+  // it, and the gap says so.
+  constexpr int kFrames = 2400;
+  Trial t = synthetic_trial(kFrames, 12, 7, 0.05);
+  double cx = 0, cy = 0;
+  for (int m = 0; m < 12; ++m)  // quiet: a tenth of the synthetic motion
+    for (int a = 0; a < 3; ++a) {
+      double mean = 0;
+      for (int f = 0; f < kFrames; ++f) mean += t.at(f, m, a) / kFrames;
+      for (int f = 0; f < kFrames; ++f) t.at(f, m, a) = mean + 0.1 * (t.at(f, m, a) - mean);
+      if (a == 0) cx += mean / 12;
+      if (a == 1) cy += mean / 12;
+    }
+  for (int f = 0; f < kFrames; ++f) {
+    const double shake =
+        f < 40 ? 0.3 * std::sin(2 * M_PI * 6 * f / t.rate) * std::sin(M_PI * f / 40.0) : 0;
+    const double u = std::clamp((f - 200) / 2000.0, 0.0, 1.0);
+    const double turn = shake + 0.3 * std::sin(M_PI * (u - 0.5));  // -0.3 .. 0.3 rad
+    const double c = std::cos(turn), sn = std::sin(turn);
+    for (int m = 0; m < 12; ++m) {
+      const double x = t.at(f, m, 0) - cx, y = t.at(f, m, 1) - cy;
+      t.at(f, m, 0) = cx + c * x - sn * y;
+      t.at(f, m, 1) = cy + sn * x + c * y;
+    }
+  }
+  const Trial truth = t;
+  punch(t, 6, 0, 35);
+  FillOptions o;
+  o.method = Method::Pattern;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  const GapResult& g = r->gaps[0];
+  ASSERT_TRUE(g.filled) << g.reason;
+  const double actual = mean_error(t, truth, 6, 0, 35);
+  EXPECT_GT(actual, 5.0);  // the shake is hard to fill
+  ASSERT_TRUE(std::isfinite(g.expected_mean));
+  EXPECT_GT(g.expected_mean, actual / 2)
+      << "expected " << g.expected_mean << ", actual " << actual;
+  const MethodScore* s = score(g, Method::Pattern);
+  ASSERT_NE(s, nullptr);
+  EXPECT_GE(s->harder, 2.0);
+  bool said = false;
+  for (const std::string& text : g.warnings) said |= text.find("times harder") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(AutoTrust, EveryMethodThatFillsAloneIsACandidateWithAnEstimate) {
   // 40 markers (120 coordinates), 160 frames, one marker missing for the
   // second half: validation's shorter gaps leave fewer complete frames than

@@ -101,6 +101,9 @@ struct MethodScore {
   // The simulated gaps were shorter than the real gap: the error is
   // extrapolated from them to the real length (see validate.cpp).
   bool extrapolated = false;
+  // The estimate was multiplied by this: how much harder the real gap's
+  // frames move than its simulated gaps' (1: as hard or easier, or unknown).
+  double harder = 1;
   std::string note;  // why there is no estimate, when there is none
 };
 

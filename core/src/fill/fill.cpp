@@ -188,6 +188,7 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
           r.expected_max = s.max_error;
           if (s.extrapolated)
             r.warnings.push_back(extrapolation_warning(s, r.gap.length()));
+          if (s.harder >= kHarderWarn) r.warnings.push_back(harder_warning(s));
         }
     }
     unfill_if_unstorable(trial, r);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
@@ -201,6 +202,15 @@ std::string extrapolation_warning(const MethodScore& s, int gap_length) {
   return "expected error extrapolated from " + std::to_string(s.simulated) +
          " simulated gaps of up to " + std::to_string(s.length) + " frames (the gap has " +
          std::to_string(gap_length) + ")";
+}
+
+std::string harder_warning(const MethodScore& s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "expected error scaled by %.1f: the gap's frames move %.1f times harder than "
+                "its simulated gaps (mean acceleration of the nearest markers measured in it)",
+                s.harder, s.harder);
+  return buf;
 }
 
 const std::vector<Method>& auto_candidates() {
@@ -646,6 +656,80 @@ class MarkerSims {
   std::map<Method, std::vector<double>> kept_;  // pca and local fills, laid out as truth_
 };
 
+// How much harder each real gap of marker `m` is than the simulated gaps
+// that stand for it (1 = as hard, or unknown): the mean acceleration of the
+// steadiest markers measured throughout the real gap (its donors), over the
+// real gap's frames against over its simulated gaps' frames. The positions
+// are chosen as hard as the real gap (Activity), but on its steadiest
+// neighbours, which may be missing in the real gap, and the real gap may be
+// the hardest stretch of the trial (a burst at a trial's start, judged beside
+// it on a still posture): the estimate is then scaled up by the ratio.
+std::map<size_t, double> harder_than_simulated(const Trial& trial, int m,
+                                               const std::vector<Gap>& gaps,
+                                               const std::vector<size_t>& real, const SimPlan& plan,
+                                               const DonorStats& stats,
+                                               const std::vector<int>& trial_starts) {
+  constexpr size_t kNeighbours = 3;
+  constexpr double kMaxRatio = 10;
+  std::map<size_t, double> ratio;
+  const int frames = static_cast<int>(trial.num_frames());
+  const int markers = static_cast<int>(trial.num_markers());
+  const int row = m < static_cast<int>(stats.row_of.size()) ? stats.row_of[m] : -1;
+  std::vector<char> across(frames, 0);
+  for (int s : trial_starts) {
+    if (s >= 0 && s < frames) across[s] = 1;
+    if (s - 1 >= 0 && s - 1 < frames) across[s - 1] = 1;
+  }
+  const std::map<size_t, std::vector<char>> donors = real_donors(trial, gaps, real);
+  for (size_t i : real) {
+    ratio[i] = 1.0;
+    if (row < 0) continue;
+    std::vector<std::pair<double, int>> by_sd;
+    const std::vector<char>& ok = donors.at(i);
+    for (int d = 0; d < markers; ++d) {
+      const double sd = stats.dist_sd[static_cast<size_t>(row) * stats.markers + d];
+      if (d != m && ok[d] && std::isfinite(sd)) by_sd.push_back({sd, d});
+    }
+    std::sort(by_sd.begin(), by_sd.end());
+    if (by_sd.size() > kNeighbours) by_sd.resize(kNeighbours);
+    if (by_sd.empty()) continue;
+    // Mean over [first, last] of the per-frame mean acceleration; NaN where
+    // known on under half the frames.
+    auto activity = [&](int first, int last) {
+      first = std::max(first, 1), last = std::min(last, frames - 2);
+      double sum = 0;
+      int known = 0;
+      for (int f = first; f <= last; ++f) {
+        if (across[f]) continue;
+        double a = 0;
+        int n = 0;
+        for (const auto& [sd, d] : by_sd) {
+          if (trial.missing(f - 1, d) || trial.missing(f, d) || trial.missing(f + 1, d)) continue;
+          double q = 0;
+          for (int c = 0; c < 3; ++c) {
+            const double v = trial.at(f + 1, d, c) - 2 * trial.at(f, d, c) + trial.at(f - 1, d, c);
+            q += v * v;
+          }
+          a += std::sqrt(q), ++n;
+        }
+        if (n) sum += a / n, ++known;
+      }
+      return known * 2 >= last - first + 1 && known > 0 ? sum / known : kNaN;
+    };
+    const double at_real = activity(gaps[i].start - 1, gaps[i].end + 1);
+    double sum = 0;
+    int n = 0;
+    for (size_t k = 0; k < plan.sim.size(); ++k)
+      if (plan.owner[k] == i) {
+        const double a = activity(plan.sim[k].start - 1, plan.sim[k].end + 1);
+        if (std::isfinite(a)) sum += a, ++n;
+      }
+    if (n == 0 || !(at_real > 0) || !(sum > 0)) continue;
+    ratio[i] = std::min(kMaxRatio, std::max(1.0, at_real / (sum / n)));
+  }
+  return ratio;
+}
+
 }  // namespace
 
 std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
@@ -679,14 +763,22 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
       done += static_cast<int>(candidates.size());
       if (progress) progress(done, total, trial.markers[m]);
     } else {
+      const std::map<size_t, double> harder =
+          harder_than_simulated(trial, m, gaps, real, plan, stats, opt.trial_starts);
       MarkerSims sims(trial, w, m, gaps, real, std::move(plan), opt, stats, pca_blended);
       for (Method method : candidates) {
         const std::vector<SimScore> result = sims.score(method);
-        for (size_t i : real) scores[i].push_back(estimate_for(method, i, gaps[i], result));
+        for (size_t i : real) {
+          MethodScore sc = estimate_for(method, i, gaps[i], result);
+          if (sc.simulated > 0) {
+            sc.harder = harder.at(i);
+            sc.mean_error *= sc.harder, sc.max_error *= sc.harder;
+          }
+          scores[i].push_back(sc);
+        }
         // Per marker and candidate: on a long trial one marker's validation
         // takes seconds, and the progress must not stall that long.
-        if (progress)
-          progress(++done, total, trial.markers[m] + " (" + method_name(method) + ")");
+        if (progress) progress(++done, total, trial.markers[m] + " (" + method_name(method) + ")");
       }
     }
   }

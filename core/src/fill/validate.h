@@ -26,6 +26,11 @@ std::vector<std::vector<MethodScore>> self_validate(
 // a gap of `gap_length` frames.
 std::string extrapolation_warning(const MethodScore& score, int gap_length);
 
+// A warning is given when the estimate was scaled up by at least this much
+// because the real gap moves harder than its simulated gaps (MethodScore::harder).
+constexpr double kHarderWarn = 2.0;
+std::string harder_warning(const MethodScore& score);
+
 // The candidates Auto chooses from.
 const std::vector<Method>& auto_candidates();
 
