@@ -188,7 +188,8 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
           r.expected_max = s.max_error;
           if (s.extrapolated)
             r.warnings.push_back(extrapolation_warning(s, r.gap.length()));
-          if (s.harder >= kHarderWarn) r.warnings.push_back(harder_warning(s));
+          if (s.harder >= kHarderWarn && s.mean_error * mm_per_unit(trial.units) >= kHarderWarnMm)
+            r.warnings.push_back(harder_warning(s));
         }
     }
     unfill_if_unstorable(trial, r);
