@@ -345,6 +345,21 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
       place(i, length, per_gap, !first_placed[i]);
     if (length < gaps[i].length() && length >= 8) place(i, length / 2, per_gap, false);
   }
+  // A gap longer than its simulated gaps is extrapolated along the growth
+  // fitted over their lengths: with one length only there is no growth to fit
+  // (a long end gap whose full-length simulated gaps found no room beside the
+  // other end's). Half as long again, so that there are two.
+  for (size_t i : order) {
+    int shortest = 0, longest_placed = 0;
+    for (size_t k = 0; k < plan.sim.size(); ++k)
+      if (plan.owner[k] == i) {
+        const int l = plan.sim[k].length();
+        shortest = shortest ? std::min(shortest, l) : l;
+        longest_placed = std::max(longest_placed, l);
+      }
+    if (shortest == longest_placed && shortest >= 8 && shortest < gaps[i].length())
+      place(i, shortest / 2, per_gap, false);
+  }
   std::vector<size_t> idx(plan.sim.size());
   for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
   std::sort(idx.begin(), idx.end(),
