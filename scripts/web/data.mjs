@@ -167,3 +167,51 @@ export function reportDifferences(wasm, native) {
     out.push({ key: '(text)', count: 1, maxRelative: null, example: ['', JSON.stringify(a), JSON.stringify(b)] });
   return out;
 }
+
+// A real occlusion pattern imposed on a gap-free tab-separated TRC (as
+// bench/bench_accuracy.cpp's section 3 does, in a simpler, deterministic
+// form): `pattern` is `gapless info --json` of another recording. Target
+// marker j takes the gaps of the pattern's gapped marker (j + seed) mod n,
+// but a third of the markers stay whole; a longer pattern contributes a
+// window of the target's length (its start set by the seed), a shorter one
+// keeps its gap lengths with starts scaled; edge gaps stay at the edges.
+// Blanks the punched cells and keeps every other byte. Returns {text, punched
+// (samples)}.
+export function imposePattern(text, pattern, seed) {
+  const eol = text.includes('\r\n') ? '\r\n' : '\n';
+  const lines = text.split(eol);
+  let first = 5;
+  while (first < lines.length && !/^\s*\d/.test(lines[first])) first++;
+  let last = lines.length - 1;
+  while (last > first && !/^\s*\d/.test(lines[last])) last--;
+  const frames = last - first + 1;
+  const markers = (lines[first].split('\t').length - 2) / 3;
+  const byMarker = new Map(pattern.markers.map((n) => [n, []]));
+  for (const g of pattern.gaps) byMarker.get(g.marker).push(g);
+  // Occlusions only: a label never measured at all is not one.
+  const gapped = pattern.markers.filter((n) => {
+    const gaps = byMarker.get(n);
+    return gaps.length > 0 && !gaps.some((g) => g.start === 0 && g.end === pattern.frames - 1);
+  });
+  const longer = pattern.frames >= frames;
+  const window = longer ? (seed * 997) % (pattern.frames - frames + 1) : 0;
+  const scale = longer ? 1 : frames / pattern.frames;
+  let punched = 0;
+  for (let j = 0; j < markers; j++) {
+    if ((j * 7 + seed) % 3 === 0) continue;
+    for (const g of byMarker.get(gapped[(j + seed) % gapped.length])) {
+      let a = longer ? g.start - window : Math.round(g.start * scale);
+      let b = longer ? g.end - window : a + (g.end - g.start);
+      if (g.start === 0) a = 0;
+      if (g.end === pattern.frames - 1) b = frames - 1;
+      for (let f = Math.max(0, a); f <= Math.min(frames - 1, b); f++) {
+        const cells = lines[first + f].split('\t');
+        const c = 2 + 3 * j;
+        if (cells[c] !== '') punched++;
+        cells[c] = cells[c + 1] = cells[c + 2] = '';
+        lines[first + f] = cells.join('\t');
+      }
+    }
+  }
+  return { text: lines.join(eol), punched };
+}
