@@ -22,6 +22,19 @@ describe('gap colour by expected error', () => {
     expect(c.text).toBe('filled by pca, expected error 1.50 mm (max 3.00 mm; 2 simulated gaps of 30 frames)');
   });
 
+  it('says when the estimate was scaled up for a gap that moves harder than its simulated gaps', () => {
+    const scaled = { ...score('pca', 3.2, 30), harder: 4 };
+    const gap = { method: 'pca', filled: true, expected: [scaled] };
+    expect(classifyGap(gap).text).toBe(
+      'filled by pca, expected error 3.20 mm (max 6.40 mm; 2 simulated gaps of 30 frames, scaled ×4.0 for harder motion)',
+    );
+    // as hard as its simulated gaps: nothing to say
+    const plain = { method: 'pca', filled: true, expected: [{ ...score('pca', 3.2, 30), harder: 1 }] };
+    expect(classifyGap(plain).text).toBe(
+      'filled by pca, expected error 3.20 mm (max 6.40 mm; 2 simulated gaps of 30 frames)',
+    );
+  });
+
   it('green < 2 mm, amber < 10 mm, red from 10 mm or not filled, grey when not validated', () => {
     const filled = (mean) => ({ method: 'spline', filled: true, expected: [score('spline', mean, 10)] });
     expect(classifyGap(filled(1.999)).key).toBe('good');

@@ -93,7 +93,12 @@ export function classifyGap(
   const n = e.score ? e.score.simulated : 0;
   const len = e.score ? e.score.length : 0;
   const max = Number.isFinite(e.max) ? `max ${e.max.toFixed(2)} mm; ` : '';
-  const basis = e.score ? `(${max}${n} simulated gap${n === 1 ? '' : 's'} of ${len} frame${len === 1 ? '' : 's'})` : '';
+  // The core scales an estimate up where the gap moves harder than its
+  // simulated gaps (the report's `harder`); the basis says by how much.
+  const harder = e.score && e.score.harder >= 1.05 ? `, scaled ×${e.score.harder.toFixed(1)} for harder motion` : '';
+  const basis = e.score
+    ? `(${max}${n} simulated gap${n === 1 ? '' : 's'} of ${len} frame${len === 1 ? '' : 's'}${harder})`
+    : '';
   return {
     key,
     mm: e.mean,
