@@ -75,11 +75,17 @@ int marker_index(const Trial& t, const std::string& name) {
 
 // The method alone, as the papers run it: no self-validation (auto always
 // validates).
+// GAPLESS_BENCH_SOLVER=pca|ridge: local's solver (FillOptions::solver) for
+// every run, to compare them; unset, the default.
 FillOptions options_for(Method method, Strategy strategy = Strategy::R2) {
   FillOptions o;
   o.method = method;
   o.validate = false;
   o.strategy = strategy;
+  if (const char* solver = std::getenv("GAPLESS_BENCH_SOLVER")) {
+    if (std::string(solver) == "ridge") o.solver = Solver::Ridge;
+    if (std::string(solver) == "pca") o.solver = Solver::Pca;
+  }
   return o;
 }
 

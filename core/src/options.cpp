@@ -30,11 +30,14 @@ const std::vector<ChoiceText>& choices_of(std::string_view flag) {
                                                   static_cast<int>(Basis::SignInvariant)}};
   static const std::vector<ChoiceText> signs = {{"maxabs", static_cast<int>(Signs::MaxAbsPositive)},
                                                  {"aligned", static_cast<int>(Signs::Aligned)}};
+  static const std::vector<ChoiceText> solvers = {{"pca", static_cast<int>(Solver::Pca)},
+                                                   {"ridge", static_cast<int>(Solver::Ridge)}};
   static const std::vector<ChoiceText> none;
   if (flag == "method") return methods;
   if (flag == "strategy") return strategies;
   if (flag == "basis") return bases;
   if (flag == "signs") return signs;
+  if (flag == "solver") return solvers;
   return none;
 }
 
@@ -95,6 +98,8 @@ const std::vector<OptionSpec>& option_specs() {
       {"pcs", "numPcs", K::Whole, "", "pca2013: PCs kept"},
       {"basis", "basis", K::Choice, "reference|invariant", "pca change of basis"},
       {"signs", "signs", K::Choice, "maxabs|aligned", "PC sign convention"},
+      {"solver", "solver", K::Choice, "pca|ridge",
+       "local's reconstruction (also in blend and auto)"},
       {"max-expected-error", "maxExpectedErrorMm", K::Number, "",
        "auto leaves gaps expected worse than this (mm)"},
       {"accept", "accept", K::Accepted, "",
@@ -127,6 +132,7 @@ std::string set_option(FillOptions& o, const OptionSpec& spec, const OptionValue
       if (flag == "strategy") o.strategy = static_cast<Strategy>(c.value);
       if (flag == "basis") o.basis = static_cast<Basis>(c.value);
       if (flag == "signs") o.signs = static_cast<Signs>(c.value);
+      if (flag == "solver") o.solver = static_cast<Solver>(c.value);
       return "";
     }
     return "unknown " + flag + " '" + v.text + "' (" + choice_list(flag) + ")";
@@ -205,6 +211,7 @@ OptionValue get_option(const FillOptions& o, const OptionSpec& spec) {
     if (flag == "strategy") value = static_cast<int>(o.strategy);
     if (flag == "basis") value = static_cast<int>(o.basis);
     if (flag == "signs") value = static_cast<int>(o.signs);
+    if (flag == "solver") value = static_cast<int>(o.solver);
     for (const ChoiceText& c : choices_of(flag))
       if (c.value == value) v.text = c.name;
   }

@@ -37,6 +37,16 @@ enum class Basis { Reference, SignInvariant };
 //    rank non-negative (T's diagonal >= 0).
 enum class Signs { MaxAbsPositive, Aligned };
 
+// How `local` (and so blend and auto's local candidate) reconstructs the
+// gapped marker from the others, on the same weighted, normalised
+// coordinates in the segment frame:
+//  Pca:   the truncated-PCA transform of pca R2.
+//  Ridge: ridge regression of the marker's coordinates on the others', the
+//         penalty chosen by blocked cross-validation over the training frames
+//         (see pca_fill.cpp).
+// pca itself always uses the published PCA.
+enum class Solver { Pca, Ridge };
+
 // The default ceiling on auto's expected mean error (see README, Methods).
 constexpr double kDefaultMaxExpectedErrorMm = 25.0;
 
@@ -49,6 +59,7 @@ struct FillOptions {
   double gapped_weight = 0.02;    // weight on the gapped marker itself
   double distal_threshold = 0.5;  // R2: relative to mean distance to all markers
   double min_cum_sv = 0.99;       // cumulative singular-value share to keep
+  Solver solver = Solver::Ridge;  // local's reconstruction (pca is always PCA)
   // pca2013 only:
   std::vector<std::string> near;    // nearest neighbours (weight near_weight)
   std::vector<std::string> second;  // second-nearest (weight second_weight)

@@ -267,7 +267,7 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
       }
     FillReport report;
     const std::vector<Gap> local_gaps = find_gaps(local);
-    Result<int> ok = pca_fill(local, o, local_gaps, report, nullptr, g);
+    Result<int> ok = pca_fill(local, o, local_gaps, report, nullptr, g, opt.solver);
     std::string why = ok ? "" : ok.error();
     if (why.empty())
       for (const GapResult& r : report.gaps)

@@ -42,8 +42,9 @@ std::string fill_pattern(const Trial& src, Trial& dst, const Gap& gap, const Don
 // local: PCA (R2) in a per-frame segment frame. The three markers whose
 // distances to the gapped marker vary least (measured throughout the gap, not
 // collinear) define a coordinate system in every frame; all markers are
-// expressed in it, the gapped marker is reconstructed there by the pca
-// method, and mapped back. Rigid motion of the segment is thus removed
+// expressed in it, the gapped marker is reconstructed there (pca R2's
+// weighting, by ridge regression or by the PCA transform: options.solver),
+// and mapped back. Rigid motion of the segment is thus removed
 // before the PCA sees the data. Gaps (of any markers) that get the same
 // segment share one PCA. `allowed[i]` (optional, may be null) restricts the
 // donors of gaps[i]. Returns, per gap, "" or the reason it was not filled.

@@ -163,10 +163,117 @@ void fix_signs(MatrixXd& png, MatrixXd& pz, Signs signs) {
     if (pz.col(j).dot(png.col(j)) < 0) pz.col(j) *= -1.0;
 }
 
+// Ridge solver (local's default): folds of blocked cross-validation, and the
+// penalty grid, alpha = 10^-6 .. 10^1 in half decades, relative to the mean
+// per-frame variance of a predictor column (lambda = alpha * that * frames).
+constexpr int kRidgeFolds = 5;
+constexpr int kRidgeAlphas = 15;
+constexpr double kRidgeLogAlphaMin = -6.0, kRidgeLogAlphaStep = 0.5;
+
+double ridge_alpha(int i) { return std::pow(10.0, kRidgeLogAlphaMin + kRidgeLogAlphaStep * i); }
+
+// The length of the longest run of consecutive frames in `frames` (ascending).
+Index longest_run(const std::vector<int>& frames) {
+  Index best = 0, run = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    run = i > 0 && frames[i] == frames[i - 1] + 1 ? run + 1 : 1;
+    best = std::max(best, run);
+  }
+  return best;
+}
+
+// The d x g map of the ridge solver: the target columns (normalised,
+// weighted) regressed on the other columns, B's predictor rows the
+// coefficients and its target rows zero. `gram`: the job's d x d sums of
+// products of the scaled, centred training rows (n of them); `blocks`: the
+// rows (scaled, centred the same way) of contiguous blocks of `block`
+// training frames each. Each block is predicted from a fit on every other
+// training frame (with its own intercept, unpenalised), the error summed in
+// file units (`scale` undone) over blocks and target columns; the penalty with
+// the least error is refitted on all training frames. Ties go to the larger
+// penalty.
+//
+// A block much shorter than the predictors are many is left out exactly
+// through the full fit (the block-deletion identity of penalised least
+// squares: error = (I - H_bb)^-1 times the full fit's residuals, H the hat
+// matrix; the intercept's share of H is 1/n since the columns are centred);
+// a longer one by its own eigendecomposition of the other frames' sums.
+MatrixXd ridge_map(const MatrixXd& gram, Index n, const MatrixXd& blocks, Index block,
+                   const std::vector<Index>& target_cols, const VectorXd& scale) {
+  const Index d = gram.rows(), g = static_cast<Index>(target_cols.size());
+  std::vector<char> is_target(d, 0);
+  for (Index c : target_cols) is_target[c] = 1;
+  std::vector<Index> pred;
+  for (Index c = 0; c < d; ++c)
+    if (!is_target[c]) pred.push_back(c);
+  const Index np = static_cast<Index>(pred.size());
+  MatrixXd B = MatrixXd::Zero(d, g);
+  if (np == 0) return B;
+  const MatrixXd Gpp = gram(pred, pred), Gpt = gram(pred, target_cols);
+  const double unit = Gpp.trace() / (static_cast<double>(n) * np);
+  if (!(unit > 0)) return B;  // no predictor varies: the targets' mean
+  const auto lambda_of = [&](int a) { return ridge_alpha(a) * unit * static_cast<double>(n); };
+  VectorXd inv_scale_t(g);
+  for (Index i = 0; i < g; ++i) inv_scale_t[i] = 1.0 / scale[target_cols[i]];
+
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> full(Gpp);
+  const VectorXd ev = full.eigenvalues().cwiseMax(0.0);
+  const MatrixXd& V = full.eigenvectors();
+  const MatrixXd VtG = V.transpose() * Gpt;
+
+  VectorXd err = VectorXd::Zero(kRidgeAlphas);
+  const Index folds = blocks.rows() / block;
+  const bool through_full_fit = 2 * block <= np;
+  for (Index k = 0; k < folds; ++k) {
+    const auto rows = blocks.middleRows(k * block, block);
+    const MatrixXd Xp = rows(Eigen::all, pred), Yt = rows(Eigen::all, target_cols);
+    if (through_full_fit) {
+      const MatrixXd XV = Xp * V;
+      for (int a = 0; a < kRidgeAlphas; ++a) {
+        const VectorXd shrink = (ev.array() + lambda_of(a)).inverse();
+        const MatrixXd XVs = XV * shrink.asDiagonal();
+        MatrixXd I_H = -(XVs * XV.transpose());
+        I_H.array() -= 1.0 / static_cast<double>(n);
+        I_H.diagonal().array() += 1.0;
+        const MatrixXd residual = Yt - XVs * VtG;
+        const MatrixXd left_out = I_H.ldlt().solve(residual);
+        err[a] += (left_out * inv_scale_t.asDiagonal()).squaredNorm();
+      }
+    } else {
+      const double nf = static_cast<double>(n - block);
+      const Eigen::RowVectorXd mu_p = -Xp.colwise().sum() / nf;  // the other frames' mean
+      const Eigen::RowVectorXd mu_t = -Yt.colwise().sum() / nf;  // (all frames sum to 0)
+      // Sums of products about the other frames' mean, over the other frames.
+      const MatrixXd Gf_pp = Gpp - Xp.transpose() * Xp - nf * mu_p.transpose() * mu_p;
+      const MatrixXd Gf_pt = Gpt - Xp.transpose() * Yt - nf * mu_p.transpose() * mu_t;
+      const Eigen::SelfAdjointEigenSolver<MatrixXd> es(Gf_pp);
+      const VectorXd evf = es.eigenvalues().cwiseMax(0.0);
+      const MatrixXd VtGf = es.eigenvectors().transpose() * Gf_pt;
+      MatrixXd Xc = Xp;
+      Xc.rowwise() -= mu_p;
+      const MatrixXd XV = Xc * es.eigenvectors();
+      MatrixXd truth = Yt;
+      truth.rowwise() -= mu_t;
+      for (int a = 0; a < kRidgeAlphas; ++a) {
+        const VectorXd shrink = (evf.array() + lambda_of(a)).inverse();
+        const MatrixXd fit = XV * (shrink.asDiagonal() * VtGf);
+        err[a] += ((fit - truth) * inv_scale_t.asDiagonal()).squaredNorm();
+      }
+    }
+  }
+  int best = kRidgeAlphas - 1;
+  for (int a = kRidgeAlphas - 2; a >= 0; --a)
+    if (std::isfinite(err[a]) && !(err[a] >= err[best])) best = a;
+  const VectorXd shrink = (ev.array() + lambda_of(best)).inverse();
+  const MatrixXd beta = V * (shrink.asDiagonal() * VtG);
+  for (Index i = 0; i < np; ++i) B.row(pred[i]) = beta.row(i);
+  return B;
+}
+
 // Runs one reconstruction and writes the missing samples of the target
 // markers in job.frames. Returns "" on success or the reason it could not.
 std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptions& opt,
-                    int* pcs_used, GramCache* cache) {
+                    int* pcs_used, GramCache* cache, bool ridge = false) {
   const int cm = static_cast<int>(job.columns.size());
   const Index d = 3 * cm;
   const Index n = static_cast<Index>(job.train.size());
@@ -261,54 +368,72 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
     cov.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
     cov = cov.selfadjointView<Eigen::Lower>();
   }
-  MatrixXd cov_z = cov;
   std::vector<Index> target_cols;
   for (int c = 0; c < cm; ++c)
     if (job.target[c])
       for (int a = 0; a < 3; ++a) target_cols.push_back(3 * c + a);
-  for (Index c : target_cols) {
-    cov_z.row(c).setZero();
-    cov_z.col(c).setZero();
-  }
-  VectorXd ev_ng, ev_z;
-  MatrixXd png, pz;
-  sorted_eigen(cov, ev_ng, png);
-  sorted_eigen(cov_z, ev_z, pz);
-
-  int k;
-  if (job.fixed_pcs > 0) {
-    k = std::min<int>(job.fixed_pcs, static_cast<int>(d) - 3);
-  } else {
-    k = std::max(pcs_for_share(ev_ng, opt.min_cum_sv), pcs_for_share(ev_z, opt.min_cum_sv));
-  }
-  // Rank-revealing cut: PCs whose eigenvalue is at rounding level (the
-  // zeroed columns of cov_z, and with fewer frames than coordinates the null
-  // space of both) are arbitrary directions the data never moved along; a
-  // reconstruction through them amplifies rounding, so builds that round
-  // differently (native and wasm) would disagree by metres. They are never
-  // kept.
-  const auto numerical_rank = [](const VectorXd& ev) {
-    const double tol = std::max(ev(0), 0.0) * kRankTolerance;
-    Index r = 0;
-    while (r < ev.size() && ev(r) > tol) ++r;
-    return static_cast<int>(r);
-  };
-  const int rank = std::min(numerical_rank(ev_ng), numerical_rank(ev_z));
-  k = std::min(k, rank);
-  k = std::max(1, std::min<int>(k, static_cast<int>(d)));
-  if (pcs_used) *pcs_used = k;
-  MatrixXd png_k = png.leftCols(k), pz_k = pz.leftCols(k);
-  fix_signs(png_k, pz_k, opt.signs);
-
   const Index g = static_cast<Index>(target_cols.size());
-  MatrixXd png_t(g, k);  // rows of PC_no-gaps for the reconstructed columns
-  for (Index i = 0; i < g; ++i) png_t.row(i) = png_k.row(target_cols[i]);
   MatrixXd B;  // d x g: maps a zeroed, normalised posture to the targets
-  if (opt.basis == Basis::Reference) {
-    const MatrixXd T = png_k.transpose() * pz_k;
-    B = pz_k * (T * png_t.transpose());
+  if (ridge) {
+    // Blocked cross-validation: kRidgeFolds blocks of training frames, each
+    // as long as the longest run of frames to reconstruct (at most a fold's
+    // share), spread evenly over the training frames.
+    const Index folds = kRidgeFolds;
+    const Index block = std::max<Index>(1, std::min<Index>(longest_run(job.frames), n / folds));
+    std::vector<int> block_frames;
+    for (Index k = 0; k < folds; ++k) {
+      const Index first = k * (n - block) / (folds - 1);
+      for (Index r = 0; r < block; ++r) block_frames.push_back(job.train[first + r]);
+    }
+    MatrixXd Zb(static_cast<Index>(block_frames.size()), d);
+    fill_columns(Zb, block_frames, centres(block_frames));
+    Zb.rowwise() -= mean.transpose();
+    Zb = Zb * scale.asDiagonal();
+    B = ridge_map(cov, n, Zb, block, target_cols, scale);
   } else {
-    B = pz_k * ((pz_k.transpose() * png_k) * png_t.transpose());
+    MatrixXd cov_z = cov;
+    for (Index c : target_cols) {
+      cov_z.row(c).setZero();
+      cov_z.col(c).setZero();
+    }
+    VectorXd ev_ng, ev_z;
+    MatrixXd png, pz;
+    sorted_eigen(cov, ev_ng, png);
+    sorted_eigen(cov_z, ev_z, pz);
+
+    int k;
+    if (job.fixed_pcs > 0) {
+      k = std::min<int>(job.fixed_pcs, static_cast<int>(d) - 3);
+    } else {
+      k = std::max(pcs_for_share(ev_ng, opt.min_cum_sv), pcs_for_share(ev_z, opt.min_cum_sv));
+    }
+    // Rank-revealing cut: PCs whose eigenvalue is at rounding level (the
+    // zeroed columns of cov_z, and with fewer frames than coordinates the null
+    // space of both) are arbitrary directions the data never moved along; a
+    // reconstruction through them amplifies rounding, so builds that round
+    // differently (native and wasm) would disagree by metres. They are never
+    // kept.
+    const auto numerical_rank = [](const VectorXd& ev) {
+      const double tol = std::max(ev(0), 0.0) * kRankTolerance;
+      Index r = 0;
+      while (r < ev.size() && ev(r) > tol) ++r;
+      return static_cast<int>(r);
+    };
+    const int rank = std::min(numerical_rank(ev_ng), numerical_rank(ev_z));
+    k = std::min(k, rank);
+    k = std::max(1, std::min<int>(k, static_cast<int>(d)));
+    if (pcs_used) *pcs_used = k;
+    MatrixXd png_k = png.leftCols(k), pz_k = pz.leftCols(k);
+    fix_signs(png_k, pz_k, opt.signs);
+
+    MatrixXd png_t(g, k);  // rows of PC_no-gaps for the reconstructed columns
+    for (Index i = 0; i < g; ++i) png_t.row(i) = png_k.row(target_cols[i]);
+    if (opt.basis == Basis::Reference) {
+      const MatrixXd T = png_k.transpose() * pz_k;
+      B = pz_k * (T * png_t.transpose());
+    } else {
+      B = pz_k * ((pz_k.transpose() * png_k) * png_t.transpose());
+    }
   }
 
   // R = M_zeros * B with M_zeros = (X - mean) * diag(scale), target columns
@@ -505,13 +630,14 @@ struct R2Marker {
 // R2 for one marker: one PCA over all its gaps, or, when that is impossible,
 // one per group of gaps that keep the same markers.
 void fill_r2_marker(Trial& t, const Prepared& p, const R2Marker& r2, const std::vector<Gap>& gaps,
-                    GramCache* cache, FillReport& report) {
+                    GramCache* cache, FillReport& report, bool ridge) {
   const FillOptions& opt = r2.opt;
   const int g = r2.g;
   std::vector<int> all_frames = gap_frames(gaps, [&](int m) { return m == g; });
   if (all_frames.empty()) return;  // gapped in training frames only (fill_trained)
   const std::string reason =
-      run_job(t, p, r2.make_job(r2.keep_set(all_frames), all_frames), opt, &report.pcs_used, cache);
+      run_job(t, p, r2.make_job(r2.keep_set(all_frames), all_frames), opt, &report.pcs_used, cache,
+              ridge);
   if (reason.empty()) {
     record(report, gaps, g, opt.method, reason);
     return;
@@ -533,7 +659,7 @@ void fill_r2_marker(Trial& t, const Prepared& p, const R2Marker& r2, const std::
     for (const Gap* gap : members)
       for (int f = gap->start; f <= gap->end; ++f) frames.push_back(f);
     const std::string why =
-        run_job(t, p, r2.make_job(keep, std::move(frames)), opt, &report.pcs_used, cache);
+        run_job(t, p, r2.make_job(keep, std::move(frames)), opt, &report.pcs_used, cache, ridge);
     for (const Gap* gap : members) record(report, {*gap}, -1, opt.method, why);
     filled += why.empty() ? static_cast<int>(members.size()) : 0;
     total += static_cast<int>(members.size());
@@ -547,7 +673,8 @@ void fill_r2_marker(Trial& t, const Prepared& p, const R2Marker& r2, const std::
 }  // namespace
 
 Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& gaps,
-                     FillReport& report, const ProgressFn& progress, int only_marker) {
+                     FillReport& report, const ProgressFn& progress, int only_marker,
+                     Solver solver) {
   std::vector<double> named_weight(t.num_markers(), 1.0);
   if (opt.method == Method::Pca2013) {
     for (const auto* list : {&opt.second, &opt.near}) {
@@ -560,6 +687,8 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
   }
   if (only_marker >= 0 && (opt.method != Method::Pca || opt.strategy != Strategy::R2))
     return make_error("filling a single marker is only supported for pca R2");
+  if (solver == Solver::Ridge && (opt.method != Method::Pca || opt.strategy != Strategy::R2))
+    return make_error("the ridge solver is only supported for pca R2 (as local runs it)");
   Prepared p = prepare(t, report, only_marker);
   const Method method = opt.method;
   for (const Gap& gap : gaps)
@@ -593,7 +722,7 @@ Result<int> pca_fill(Trial& t, const FillOptions& opt, const std::vector<Gap>& g
     const int g = p.gapped[gi];
     if (only_marker >= 0 && g != only_marker) continue;
     fill_r2_marker(t, p, R2Marker(p, opt, usable, is_complete, gauss, gi), gaps, cache.get(),
-                   report);
+                   report, solver == Solver::Ridge);
     if (progress) progress(++done, static_cast<int>(p.gapped.size()), t.markers[g]);
   }
   return 0;
