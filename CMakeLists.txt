@@ -30,12 +30,28 @@ endif()
 set(GAPLESS_EH "-fwasm-exceptions" CACHE STRING "exception flag of the wasm build")
 
 if(EMSCRIPTEN)
+  # Link-time optimisation: the module's 600 KB budget (issue 3) with the
+  # ridge solver in it. Measured: 645 KB without, 589 KB with, the same
+  # fill times in Node (sprintbasket auto, Gait and balance pca), the same
+  # outputs; the re-link of the three variants takes about 40 s.
+  add_compile_options(-flto)
+  add_link_options(-flto)
   # Under the Emscripten toolchain find_package only searches the sysroot.
   add_library(Eigen3::Eigen INTERFACE IMPORTED)
   set_target_properties(Eigen3::Eigen PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES /usr/include/eigen3)
 else()
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  # The page and the CLI compute every fill in the same order: Eigen 3.4 has
+  # no wasm SIMD backend, so the wasm build runs Eigen's scalar paths, and a
+  # native build with Eigen's SSE/AVX kernels sums in another order. On 36
+  # imposed-pattern trials that made 4 outputs and 1 report differ in a last
+  # digit; with the scalar paths, 1 output in one cell (a libm last bit).
+  # Costs the native fill about 15 % (docs/speed.md); OFF for batch speed.
+  option(GAPLESS_SAME_AS_WASM "native Eigen without SIMD kernels, as in the wasm build" ON)
+  if(GAPLESS_SAME_AS_WASM)
+    add_compile_definitions(EIGEN_DONT_VECTORIZE)
+  endif()
 endif()
 
 add_subdirectory(core)

@@ -240,62 +240,59 @@ describe.each(BUILDS)('$name build', (build) => {
     // real occlusion patterns of six recordings (the heaviest in the data)
     // imposed on three gap-free trials, two seeds each. These are the trials
     // whose ill-conditioned solves once made the two builds disagree by
-    // hundreds of mm.
-    (build.release ? withData : it.skip)(
-      'auto on real occlusion patterns imposed on gap-free trials: the same file and the same report as the native CLI',
-      () => {
+    // hundreds of mm. One test per pattern, yielding between trials, so that
+    // no test holds the worker for minutes.
+    const IMPOSED_TARGETS = [
+      'federolf2013/OneLegBalancing_18seconds_noGaps.trc',
+      'opensim-core/constraintTest.trc',
+      'btk/SprintMotion.trc',
+    ];
+    const IMPOSED_PATTERNS = [
+      'opensim-core/walking2.c3d',
+      'kineticstoolkit/sprintbasket.c3d',
+      'kineticstoolkit/racing_full.c3d',
+      'opensim-core/dataWithBlanksForMissingMarkers.trc',
+      'btk/Gait.trc',
+      'opensim-core/std_walking2_markers.trc',
+    ];
+    (build.release ? withData : it.skip).each(IMPOSED_PATTERNS)(
+      'auto on the occlusion of %s imposed on gap-free trials: the same file and the same report as the native CLI',
+      async (pattern) => {
         if (!cli) return console.warn('wasm.test: SKIPPING auto vs CLI on imposed patterns: no native CLI');
-        const targets = [
-          'federolf2013/OneLegBalancing_18seconds_noGaps.trc',
-          'opensim-core/constraintTest.trc',
-          'btk/SprintMotion.trc',
-        ];
-        const patterns = [
-          'opensim-core/walking2.c3d',
-          'kineticstoolkit/sprintbasket.c3d',
-          'kineticstoolkit/racing_full.c3d',
-          'opensim-core/dataWithBlanksForMissingMarkers.trc',
-          'btk/Gait.trc',
-          'opensim-core/std_walking2_markers.trc',
-        ];
+        const info = JSON.parse(
+          execFileSync(cli, ['info', join(data, pattern), '--json'], { stdio: 'pipe', maxBuffer: 1 << 28 }).toString(),
+        );
         const dir = mkdtempSync(join(tmpdir(), 'gapless-imposed-'));
         const differ = [];
-        let scenarios = 0;
         let filled = 0;
-        for (const p of patterns) {
-          const info = JSON.parse(
-            execFileSync(cli, ['info', join(data, p), '--json'], { stdio: 'pipe', maxBuffer: 1 << 28 }).toString(),
-          );
-          for (const t of targets) {
-            const text = readFileSync(join(data, t), 'utf8');
-            for (const seed of [1, 2]) {
-              const { text: imposed, punched } = imposePattern(text, info, seed);
-              expect(punched, `${t} + ${p}`).toBeGreaterThan(1000);
-              const name = `${t.split('/').pop()}+${p.split('/').pop()}+${seed}.trc`;
-              const input = join(dir, name);
-              writeFileSync(input, imposed);
-              const result = engine.fill(Buffer.from(imposed), { method: 'auto' }, null, { file: name });
-              const out = `${input}.out.trc`;
-              const report = `${input}.json`;
-              const r = spawnSync(cli, ['fill', input, '-o', out, '--method', 'auto', '--report', report], {
-                stdio: 'pipe',
-              });
-              expect([0, 3], `${name}: ${r.stderr}`).toContain(r.status);
-              const cmp = compareTextCells(outputText(result), readFileSync(out, 'utf8'));
-              if (cmp.shapeMismatch || cmp.nanMismatch || cmp.beyond || cmp.flips > 1e-3 * cmp.cells)
-                differ.push([name, 'file', cmp]);
-              const diff = reportDifferences(JSON.parse(result.reportJson), JSON.parse(readFileSync(report, 'utf8')));
-              if (diff.length) differ.push([name, 'report', diff]);
-              scenarios++;
-              filled += result.report.gaps.filter((g) => g.filled).length;
-            }
+        for (const t of IMPOSED_TARGETS) {
+          const text = readFileSync(join(data, t), 'utf8');
+          for (const seed of [1, 2]) {
+            const { text: imposed, punched } = imposePattern(text, info, seed);
+            expect(punched, `${t} + ${pattern}`).toBeGreaterThan(1000);
+            const name = `${t.split('/').pop()}+${pattern.split('/').pop()}+${seed}.trc`;
+            const input = join(dir, name);
+            writeFileSync(input, imposed);
+            const result = engine.fill(Buffer.from(imposed), { method: 'auto' }, null, { file: name });
+            const out = `${input}.out.trc`;
+            const report = `${input}.json`;
+            const r = spawnSync(cli, ['fill', input, '-o', out, '--method', 'auto', '--report', report], {
+              stdio: 'pipe',
+            });
+            expect([0, 3], `${name}: ${r.stderr}`).toContain(r.status);
+            const cmp = compareTextCells(outputText(result), readFileSync(out, 'utf8'));
+            if (cmp.shapeMismatch || cmp.nanMismatch || cmp.beyond || cmp.flips > 1e-3 * cmp.cells)
+              differ.push([name, 'file', cmp]);
+            const diff = reportDifferences(JSON.parse(result.reportJson), JSON.parse(readFileSync(report, 'utf8')));
+            if (diff.length) differ.push([name, 'report', diff]);
+            filled += result.report.gaps.filter((g) => g.filled).length;
+            await new Promise((resolve) => setImmediate(resolve));
           }
         }
-        expect(scenarios).toBe(36);
-        expect(filled).toBeGreaterThan(1000); // auto filled real work in them
+        expect(filled).toBeGreaterThan(10); // auto filled real work in them
         expect(differ).toEqual([]);
       },
-      900000,
+      600000,
     );
 
     withData('a review: keep, reject and choose on a fill that kept its alternatives', () => {

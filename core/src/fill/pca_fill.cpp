@@ -166,11 +166,16 @@ void fix_signs(MatrixXd& png, MatrixXd& pz, Signs signs) {
 // Ridge solver (local's default): folds of blocked cross-validation, and the
 // penalty grid, alpha = 10^-6 .. 10^1 in half decades, relative to the mean
 // per-frame variance of a predictor column (lambda = alpha * that * frames).
+// Literals, not pow(10, x): pow is not correctly rounded, and the native and
+// the wasm libm could differ in the last bit.
 constexpr int kRidgeFolds = 5;
 constexpr int kRidgeAlphas = 15;
-constexpr double kRidgeLogAlphaMin = -6.0, kRidgeLogAlphaStep = 0.5;
+constexpr double kRidgeAlpha[kRidgeAlphas] = {
+    1e-6, 3.1622776601683795e-6, 1e-5, 3.1622776601683795e-5, 1e-4,
+    3.1622776601683795e-4, 1e-3, 3.1622776601683795e-3, 1e-2, 3.1622776601683795e-2,
+    1e-1, 3.1622776601683795e-1, 1.0, 3.1622776601683795, 10.0};
 
-double ridge_alpha(int i) { return std::pow(10.0, kRidgeLogAlphaMin + kRidgeLogAlphaStep * i); }
+double ridge_alpha(int i) { return kRidgeAlpha[i]; }
 
 // The length of the longest run of consecutive frames in `frames` (ascending).
 Index longest_run(const std::vector<int>& frames) {
@@ -261,9 +266,22 @@ MatrixXd ridge_map(const MatrixXd& gram, Index n, const MatrixXd& blocks, Index 
       }
     }
   }
+  // The largest penalty whose error is within kRidgeTie of the smallest: a
+  // choice between two penalties whose errors differ by rounding only would
+  // be made by the rounding, and builds that round differently (native and
+  // wasm) would fill differently. Within 0.1 % the stronger penalty is the
+  // safer fill anyway.
+  constexpr double kRidgeTie = 1e-3;
+  double least = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < kRidgeAlphas; ++a)
+    if (std::isfinite(err[a])) least = std::min(least, err[a]);
   int best = kRidgeAlphas - 1;
-  for (int a = kRidgeAlphas - 2; a >= 0; --a)
-    if (std::isfinite(err[a]) && !(err[a] >= err[best])) best = a;
+  if (std::isfinite(least))
+    for (int a = kRidgeAlphas - 1; a >= 0; --a)
+      if (std::isfinite(err[a]) && err[a] <= least * (1 + kRidgeTie)) {
+        best = a;
+        break;
+      }
   const VectorXd shrink = (ev.array() + lambda_of(best)).inverse();
   const MatrixXd beta = V * (shrink.asDiagonal() * VtG);
   for (Index i = 0; i < np; ++i) B.row(pred[i]) = beta.row(i);
