@@ -83,7 +83,7 @@ describe('self-validation on the page', () => {
           const byError = m.mm < 2 ? 'good' : m.mm < 10 ? 'fair' : 'poor';
           expect(m.error).toBe(m.warnings && byError === 'good' ? 'fair' : byError);
           expect(m.title).toMatch(
-            /: frames \d+–\d+ · filled by \w+, expected error \d+\.\d\d mm \(max \d+\.\d\d mm; \d+ simulated gaps? of \d+ frames?\)( · warning: .+)*$/,
+            /: frames \d+–\d+ · filled by \w+, expected error \d+\.\d\d mm \(max \d+\.\d\d mm; \d+ simulated gaps? of \d+ frames?(, scaled ×\d+\.\d for harder motion)?\)( · warning: .+)*$/,
           );
           expect(m.title).toContain(`expected error ${m.mm.toFixed(2)} mm`);
         }
