@@ -2,10 +2,12 @@
 // latent motions (as body segments are), so PCA has coordination to exploit.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "gapless/trial.h"
 
@@ -47,31 +49,32 @@ inline void punch(Trial& t, int marker, int first, int last) {
     for (int a = 0; a < 3; ++a) t.at(f, marker, a) = std::numeric_limits<double>::quiet_NaN();
 }
 
-// Largest Euclidean error of `filled` against `truth` over one marker's frames.
-inline double max_error(const Trial& filled, const Trial& truth, int marker, int first, int last) {
-  double worst = 0;
+// Euclidean errors of `filled` against `truth` over one marker's frames.
+inline std::vector<double> errors(const Trial& filled, const Trial& truth, int marker, int first,
+                                  int last) {
+  std::vector<double> e;
   for (int f = first; f <= last; ++f) {
     double e2 = 0;
     for (int a = 0; a < 3; ++a) {
       const double d = filled.at(f, marker, a) - truth.at(f, marker, a);
       e2 += d * d;
     }
-    worst = std::max(worst, std::sqrt(e2));
+    e.push_back(std::sqrt(e2));
   }
+  return e;
+}
+
+// Largest Euclidean error of `filled` against `truth` over one marker's frames.
+inline double max_error(const Trial& filled, const Trial& truth, int marker, int first, int last) {
+  double worst = 0;
+  for (double e : errors(filled, truth, marker, first, last)) worst = std::max(worst, e);
   return worst;
 }
 
 // Mean Euclidean error of `filled` against `truth` over one marker's frames.
 inline double mean_error(const Trial& filled, const Trial& truth, int marker, int first, int last) {
   double sum = 0;
-  for (int f = first; f <= last; ++f) {
-    double e2 = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double d = filled.at(f, marker, a) - truth.at(f, marker, a);
-      e2 += d * d;
-    }
-    sum += std::sqrt(e2);
-  }
+  for (double e : errors(filled, truth, marker, first, last)) sum += e;
   return sum / (last - first + 1);
 }
 

@@ -401,8 +401,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     if (best.ranged) r.warnings.push_back(range_raise_warning(best.expected, best.excess, mm));
     if (best.score.extrapolated)
       r.warnings.push_back(extrapolation_warning(best.score, gap.length()));
-    if (best.score.harder >= kHarderWarn && r.expected_mean * mm >= kHarderWarnMm)
-      r.warnings.push_back(harder_warning(best.score));
+    add_harder_warning(best.score, r.expected_mean * mm, &r.warnings);
     if (std::isfinite(best.disagreement) && best.disagreement >= best.expected &&
         best.disagreement > best.score.mean_error * 1.5 && best.expected * mm > 1.0)
       r.warnings.push_back("the candidates disagree: " + std::string(method_name(best.method)) +

@@ -188,8 +188,7 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
           r.expected_max = s.max_error;
           if (s.extrapolated)
             r.warnings.push_back(extrapolation_warning(s, r.gap.length()));
-          if (s.harder >= kHarderWarn && s.mean_error * mm_per_unit(trial.units) >= kHarderWarnMm)
-            r.warnings.push_back(harder_warning(s));
+          add_harder_warning(s, s.mean_error * mm_per_unit(trial.units), &r.warnings);
         }
     }
     unfill_if_unstorable(trial, r);

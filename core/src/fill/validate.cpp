@@ -45,6 +45,53 @@ std::vector<Run> measured_runs(const Trial& t, int m, const std::vector<int>& st
   return runs;
 }
 
+// Frames whose second difference would span two joined recordings
+// (trial_starts): no motion, unknown there.
+std::vector<char> across_trials(int frames, const std::vector<int>& trial_starts) {
+  std::vector<char> across(frames, 0);
+  for (int s : trial_starts) {
+    if (s >= 0 && s < frames) across[s] = 1;
+    if (s - 1 >= 0 && s - 1 < frames) across[s - 1] = 1;
+  }
+  return across;
+}
+
+// Up to `k` markers whose distance to `m` varies least (DonorStats), among
+// `allowed` (all when null); none when `m` has no statistics.
+std::vector<int> steadiest(const DonorStats& stats, int m, int markers, size_t k,
+                           const std::vector<char>* allowed = nullptr) {
+  std::vector<int> near;
+  const int row = m < static_cast<int>(stats.row_of.size()) ? stats.row_of[m] : -1;
+  if (row < 0) return near;
+  std::vector<std::pair<double, int>> by_sd;
+  for (int d = 0; d < markers; ++d) {
+    const double sd = stats.dist_sd[static_cast<size_t>(row) * stats.markers + d];
+    if (d != m && (!allowed || (*allowed)[d]) && std::isfinite(sd)) by_sd.push_back({sd, d});
+  }
+  std::sort(by_sd.begin(), by_sd.end());
+  for (size_t i = 0; i < by_sd.size() && i < k; ++i) near.push_back(by_sd[i].second);
+  return near;
+}
+
+// Mean acceleration (norm of the second difference) at frame f, 0 < f <
+// frames - 1, of those of `markers` measured at f - 1, f and f + 1; false
+// when none is.
+bool acceleration_at(const Trial& t, int f, const std::vector<int>& markers, double* mean) {
+  double a = 0;
+  int n = 0;
+  for (int d : markers) {
+    if (t.missing(f - 1, d) || t.missing(f, d) || t.missing(f + 1, d)) continue;
+    double q = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double v = t.at(f + 1, d, c) - 2 * t.at(f, d, c) + t.at(f - 1, d, c);
+      q += v * v;
+    }
+    a += std::sqrt(q), ++n;
+  }
+  if (n) *mean = a / n;
+  return n > 0;
+}
+
 // How hard a stretch of frames is to fill, as the marker's segment moves in
 // it: per frame, the mean acceleration (second difference) of the markers
 // whose distance to it varies least, averaged over the stretch. A simulated gap
@@ -56,42 +103,16 @@ class Activity {
  public:
   Activity(const Trial& t, int m, const DonorStats& stats, const std::vector<int>& trial_starts) {
     const int frames = static_cast<int>(t.num_frames());
-    const int markers = static_cast<int>(t.num_markers());
-    std::vector<int> near;
-    const int row = m < static_cast<int>(stats.row_of.size()) ? stats.row_of[m] : -1;
-    if (row >= 0) {
-      std::vector<std::pair<double, int>> by_sd;
-      for (int d = 0; d < markers; ++d) {
-        const double sd = stats.dist_sd[static_cast<size_t>(row) * stats.markers + d];
-        if (d != m && std::isfinite(sd)) by_sd.push_back({sd, d});
-      }
-      std::sort(by_sd.begin(), by_sd.end());
-      for (size_t k = 0; k < by_sd.size() && k < kNeighbours; ++k) near.push_back(by_sd[k].second);
-    }
+    const std::vector<int> near =
+        steadiest(stats, m, static_cast<int>(t.num_markers()), kNeighbours);
     sum_.assign(frames + 1, 0.0);
     count_.assign(frames + 1, 0);
-    // A second difference across two joined recordings (trial_starts) is
-    // no motion: unknown there.
-    std::vector<char> across(frames, 0);
-    for (int s : trial_starts) {
-      if (s >= 0 && s < frames) across[s] = 1;
-      if (s - 1 >= 0 && s - 1 < frames) across[s - 1] = 1;
-    }
+    const std::vector<char> across = across_trials(frames, trial_starts);
     for (int f = 0; f < frames; ++f) {
       double a = 0;
-      int n = 0;
-      if (f > 0 && f + 1 < frames && !across[f])
-        for (int d : near) {
-          if (t.missing(f - 1, d) || t.missing(f, d) || t.missing(f + 1, d)) continue;
-          double q = 0;
-          for (int c = 0; c < 3; ++c) {
-            const double v = t.at(f + 1, d, c) - 2 * t.at(f, d, c) + t.at(f - 1, d, c);
-            q += v * v;
-          }
-          a += std::sqrt(q), ++n;
-        }
-      sum_[f + 1] = sum_[f] + (n ? a / n : 0.0);
-      count_[f + 1] = count_[f] + (n > 0);
+      const bool known = f > 0 && f + 1 < frames && !across[f] && acceleration_at(t, f, near, &a);
+      sum_[f + 1] = sum_[f] + (known ? a : 0.0);
+      count_[f + 1] = count_[f] + known;
     }
   }
   // Mean activity over frames [first, last] (clipped); NaN where unknown.
@@ -204,13 +225,15 @@ std::string extrapolation_warning(const MethodScore& s, int gap_length) {
          std::to_string(gap_length) + ")";
 }
 
-std::string harder_warning(const MethodScore& s) {
+void add_harder_warning(const MethodScore& s, double expected_mm,
+                        std::vector<std::string>* warnings) {
+  if (!(s.harder >= kHarderWarn && expected_mm >= kHarderWarnMm)) return;
   char buf[160];
   std::snprintf(buf, sizeof buf,
                 "expected error scaled by %.1f: the gap's frames move %.1f times harder than "
                 "its simulated gaps (mean acceleration of the nearest markers measured in it)",
                 s.harder, s.harder);
-  return buf;
+  warnings->push_back(buf);
 }
 
 const std::vector<Method>& auto_candidates() {
@@ -533,11 +556,12 @@ std::vector<std::vector<size_t>> sim_groups(const std::vector<Gap>& sim, int mea
 class MarkerSims {
  public:
   MarkerSims(const Trial& trial, Trial& w, int m, const std::vector<Gap>& gaps,
-             const std::vector<size_t>& real, SimPlan plan, const FillOptions& opt,
+             const std::vector<size_t>& real, SimPlan plan,
+             std::map<size_t, std::vector<char>> donors, const FillOptions& opt,
              const DonorStats& stats, bool pca_blended)
       : trial_(trial), w_(w), m_(m), gaps_(gaps), real_(real), sim_(std::move(plan.sim)),
-        owner_(std::move(plan.owner)), opt_(opt), stats_(stats), pca_blended_(pca_blended) {
-    donors_ = real_donors(trial, gaps, real);
+        owner_(std::move(plan.owner)), opt_(opt), stats_(stats), pca_blended_(pca_blended),
+        donors_(std::move(donors)) {
     for (const Gap& g : sim_)
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a) truth_.push_back(trial.at(f, m, a));
@@ -679,35 +703,20 @@ class MarkerSims {
 // neighbours, which may be missing in the real gap, and the real gap may be
 // the hardest stretch of the trial (a burst at a trial's start, judged beside
 // it on a still posture): the estimate is then scaled up by the ratio.
-std::map<size_t, double> harder_than_simulated(const Trial& trial, int m,
-                                               const std::vector<Gap>& gaps,
-                                               const std::vector<size_t>& real, const SimPlan& plan,
-                                               const DonorStats& stats,
-                                               const std::vector<int>& trial_starts) {
+std::map<size_t, double> harder_than_simulated(
+    const Trial& trial, int m, const std::vector<Gap>& gaps, const std::vector<size_t>& real,
+    const SimPlan& plan, const std::map<size_t, std::vector<char>>& donors,
+    const DonorStats& stats, const std::vector<int>& trial_starts) {
   constexpr size_t kNeighbours = 3;
   constexpr double kMaxRatio = 10;
   std::map<size_t, double> ratio;
   const int frames = static_cast<int>(trial.num_frames());
-  const int markers = static_cast<int>(trial.num_markers());
-  const int row = m < static_cast<int>(stats.row_of.size()) ? stats.row_of[m] : -1;
-  std::vector<char> across(frames, 0);
-  for (int s : trial_starts) {
-    if (s >= 0 && s < frames) across[s] = 1;
-    if (s - 1 >= 0 && s - 1 < frames) across[s - 1] = 1;
-  }
-  const std::map<size_t, std::vector<char>> donors = real_donors(trial, gaps, real);
+  const std::vector<char> across = across_trials(frames, trial_starts);
   for (size_t i : real) {
     ratio[i] = 1.0;
-    if (row < 0) continue;
-    std::vector<std::pair<double, int>> by_sd;
-    const std::vector<char>& ok = donors.at(i);
-    for (int d = 0; d < markers; ++d) {
-      const double sd = stats.dist_sd[static_cast<size_t>(row) * stats.markers + d];
-      if (d != m && ok[d] && std::isfinite(sd)) by_sd.push_back({sd, d});
-    }
-    std::sort(by_sd.begin(), by_sd.end());
-    if (by_sd.size() > kNeighbours) by_sd.resize(kNeighbours);
-    if (by_sd.empty()) continue;
+    const std::vector<int> near =
+        steadiest(stats, m, static_cast<int>(trial.num_markers()), kNeighbours, &donors.at(i));
+    if (near.empty()) continue;
     // Mean over [first, last] of the per-frame mean acceleration; NaN where
     // known on under half the frames.
     auto activity = [&](int first, int last) {
@@ -715,19 +724,8 @@ std::map<size_t, double> harder_than_simulated(const Trial& trial, int m,
       double sum = 0;
       int known = 0;
       for (int f = first; f <= last; ++f) {
-        if (across[f]) continue;
         double a = 0;
-        int n = 0;
-        for (const auto& [sd, d] : by_sd) {
-          if (trial.missing(f - 1, d) || trial.missing(f, d) || trial.missing(f + 1, d)) continue;
-          double q = 0;
-          for (int c = 0; c < 3; ++c) {
-            const double v = trial.at(f + 1, d, c) - 2 * trial.at(f, d, c) + trial.at(f - 1, d, c);
-            q += v * v;
-          }
-          a += std::sqrt(q), ++n;
-        }
-        if (n) sum += a / n, ++known;
+        if (!across[f] && acceleration_at(trial, f, near, &a)) sum += a, ++known;
       }
       return known * 2 >= last - first + 1 && known > 0 ? sum / known : kNaN;
     };
@@ -778,9 +776,11 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
       done += static_cast<int>(candidates.size());
       if (progress) progress(done, total, trial.markers[m]);
     } else {
+      std::map<size_t, std::vector<char>> donors = real_donors(trial, gaps, real);
       const std::map<size_t, double> harder =
-          harder_than_simulated(trial, m, gaps, real, plan, stats, opt.trial_starts);
-      MarkerSims sims(trial, w, m, gaps, real, std::move(plan), opt, stats, pca_blended);
+          harder_than_simulated(trial, m, gaps, real, plan, donors, stats, opt.trial_starts);
+      MarkerSims sims(trial, w, m, gaps, real, std::move(plan), std::move(donors), opt, stats,
+                      pca_blended);
       for (Method method : candidates) {
         const std::vector<SimScore> result = sims.score(method);
         for (size_t i : real) {

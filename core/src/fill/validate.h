@@ -26,13 +26,14 @@ std::vector<std::vector<MethodScore>> self_validate(
 // a gap of `gap_length` frames.
 std::string extrapolation_warning(const MethodScore& score, int gap_length);
 
-// A warning is given when the estimate was scaled up by at least this much
-// because the real gap moves harder than its simulated gaps (MethodScore::harder),
-// and the gap's expectation is at least kHarderWarnMm (below it, the scaled
-// number says all there is).
+// Warns when the estimate was scaled up by at least kHarderWarn because the
+// real gap moves harder than its simulated gaps (MethodScore::harder), and the
+// gap's expectation is at least kHarderWarnMm (below it, the scaled number
+// says all there is).
 constexpr double kHarderWarn = 2.0;
 constexpr double kHarderWarnMm = 2.0;
-std::string harder_warning(const MethodScore& score);
+void add_harder_warning(const MethodScore& score, double expected_mm,
+                        std::vector<std::string>* warnings);
 
 // The candidates Auto chooses from.
 const std::vector<Method>& auto_candidates();
