@@ -228,6 +228,29 @@ TEST(AutoTrust, AnEdgeGapKeepsItsSimulatedGapsWhenTheMarkerHasManyGaps) {
   EXPECT_EQ(inner->simulated, 1) << "the interior gaps share one position each";
 }
 
+TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {
+  // A 100-frame end gap of a marker measured in 200 frames: one simulated
+  // gap of 100 frames fits beside it, no second one (99 frames are left).
+  // The estimate also rests on gaps of half its length.
+  Trial t = synthetic_trial(300, 10, 4);
+  punch(t, 3, 200, 299);
+  FillOptions o;
+  o.method = Method::Auto;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->gaps.size(), 1u);
+  const GapResult& end = r->gaps.front();
+  ASSERT_TRUE(end.gap.at_end);
+  for (Method m : {Method::Pca, Method::Local, Method::Blend}) {
+    const MethodScore* s = score(end, m);
+    ASSERT_NE(s, nullptr) << method_name(m);
+    EXPECT_GE(s->simulated, 2) << method_name(m) << ": one simulated gap of 100 frames and more of 50";
+    EXPECT_EQ(s->length, 100) << method_name(m);
+    EXPECT_FALSE(s->extrapolated) << method_name(m);
+    EXPECT_TRUE(std::isfinite(s->mean_error) && s->mean_error > 0) << method_name(m);
+  }
+}
+
 // A held gap's reason and an accepted one's warning say the limit it was
 // held to, which may be half of the fill's and finer than a tenth of a mm.
 TEST(AutoTrust, AHeldGapSaysTheLimitItWasHeldTo) {

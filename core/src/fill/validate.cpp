@@ -20,6 +20,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Per marker: at most this many simulated gaps (more real gaps share them).
 constexpr int kMaxSimulatedPerMarker = 24;
+// The shortest edge gap that gets a second opinion (second_opinion).
+constexpr int kSecondOpinionMin = 16;
 
 struct Run {
   int first, last;  // measured frames, inclusive
@@ -387,8 +389,14 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
         shortest = shortest ? std::min(shortest, l) : l;
         longest_placed = std::max(longest_placed, l);
       }
+    int at_longest = 0;
+    for (size_t k = 0; k < plan.sim.size(); ++k)
+      at_longest += plan.owner[k] == i && plan.sim[k].length() == longest_placed;
     if (shortest == longest_placed && shortest >= 8 && shortest < gaps[i].length())
       place(i, shortest / 2, positions(i), false);
+    else if (edge_gap(i) && shortest == longest_placed && at_longest == 1 &&
+             shortest >= kSecondOpinionMin)
+      place(i, shortest / 2, positions(i), false);  // a second opinion (see estimate_for)
   }
   std::vector<size_t> idx(plan.sim.size());
   for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
@@ -416,7 +424,8 @@ struct SimScore {
 // shorter lengths, never below kMinGrowth (a drift that does not grow with
 // length is the exception, and assuming it would make a long gap look as
 // safe as a short one) nor above kMaxGrowth.
-MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims) {
+MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
+                     bool skip_direct = false) {
   constexpr double kMinGrowth = 0.5, kMaxGrowth = 2.0;
   MethodScore sc;
   sc.method = method;
@@ -430,13 +439,15 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
     return n;
   };
   double mean = 0, max = 0;
-  if (int n = at_length(length, true, &mean, &max)) {
-    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
-    return sc;
-  }
-  if (int n = at_length(length, false, &mean, &max)) {  // another gap of the same length
-    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
-    return sc;
+  if (!skip_direct) {
+    if (int n = at_length(length, true, &mean, &max)) {
+      sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+      return sc;
+    }
+    if (int n = at_length(length, false, &mean, &max)) {  // another gap of the same length
+      sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+      return sc;
+    }
   }
   std::vector<int> shorter, longer;
   for (const SimScore& s : sims) {
@@ -495,6 +506,32 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   return sc;
 }
 
+// An edge gap judged on a single simulated gap of its own length (no room
+// for a second) rests on one draw: on accuracy section 3 (seeds 1-2), 7 % of
+// the filled samples of such gaps over 200 frames lay in gaps more than
+// 3x + 2 mm off, against 0.5 % on two. It also gets simulated gaps of half its
+// length, and its expected error is the geometric mean of that one draw and
+// the error extrapolated from the shorter ones: a second opinion that moves
+// the estimate halfway (in log) towards it, either way.
+MethodScore second_opinion(Method method, size_t gap, int length,
+                           const std::vector<SimScore>& sims, MethodScore direct) {
+  if (direct.simulated != 1 || direct.extrapolated || direct.length != length) return direct;
+  int own = 0;
+  bool shorter_own = false;
+  for (const SimScore& s : sims) {
+    if (s.owner != gap || !std::isfinite(s.mean)) continue;
+    own += s.length == length;
+    shorter_own = shorter_own || s.length < length;
+  }
+  if (own != 1 || !shorter_own) return direct;
+  const MethodScore shorter = estimate(method, gap, length, sims, true);
+  if (shorter.simulated == 0) return direct;
+  direct.mean_error = std::sqrt(direct.mean_error * shorter.mean_error);
+  direct.max_error = std::max(direct.max_error, shorter.max_error);
+  direct.simulated += shorter.simulated;
+  return direct;
+}
+
 // The estimate of a real gap rests on the simulated gaps in its situation
 // (both sides measured, or open on the same side as it), since an edge gap's
 // fill has only one side to hold on to; on the others only where none of
@@ -506,7 +543,8 @@ MethodScore estimate_for(Method method, size_t gap, const Gap& real,
   for (const SimScore& s : sims)
     if (s.side == side_of(real)) same.push_back(s);
   MethodScore sc = estimate(method, gap, real.length(), same);
-  if (sc.simulated > 0 || same.size() == sims.size() || side_of(real) != 0) return sc;
+  if (side_of(real) != 0) return second_opinion(method, gap, real.length(), same, sc);
+  if (sc.simulated > 0 || same.size() == sims.size()) return sc;
   return estimate(method, gap, real.length(), sims);
 }
 
