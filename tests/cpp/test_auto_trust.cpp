@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fill_checks.h"
+#include "validate.h"
 #include "gapless/fill.h"
 #include "gapless/io.h"
 #include "synthetic.h"
@@ -249,6 +250,18 @@ TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {
     EXPECT_FALSE(s->extrapolated) << method_name(m);
     EXPECT_TRUE(std::isfinite(s->mean_error) && s->mean_error > 0) << method_name(m);
   }
+}
+
+TEST(AutoTrust, FarPastItsSimulatedGapsAnInteriorGapsErrorGrowsAtLeastWithItsLength) {
+  // Within 4x of the longest simulated gap, the fitted growth, bounded to [0.5, 2].
+  EXPECT_DOUBLE_EQ(error_growth(0.7, 40, 10, true), 0.7);
+  EXPECT_DOUBLE_EQ(error_growth(0.1, 40, 10, true), 0.5);
+  EXPECT_DOUBLE_EQ(error_growth(3.0, 40, 10, true), 2.0);
+  // Past 4x: at least linear for an interior gap (57 frames from 8-frame ones).
+  EXPECT_DOUBLE_EQ(error_growth(0.5, 57, 8, true), 1.0);
+  EXPECT_DOUBLE_EQ(error_growth(1.6, 57, 8, true), 1.6);
+  // An edge gap keeps the fitted growth.
+  EXPECT_DOUBLE_EQ(error_growth(0.5, 57, 8, false), 0.5);
 }
 
 // A held gap's reason and an accepted one's warning say the limit it was

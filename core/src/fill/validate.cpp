@@ -417,16 +417,25 @@ struct SimScore {
   double mean = kNaN, max = kNaN;  // NaN: the method could not fill it
 };
 
+}  // namespace
+
+double error_growth(double fitted, int length, int longest, bool interior) {
+  constexpr double kMinGrowth = 0.5, kMaxGrowth = 2.0;
+  constexpr double kFarExtrapolation = 4.0, kFarMinGrowth = 1.0;
+  double b = std::min(kMaxGrowth, std::max(kMinGrowth, fitted));
+  if (interior && length > kFarExtrapolation * longest) b = std::max(b, kFarMinGrowth);
+  return b;
+}
+
+namespace {
+
 // The expected error of `method` for a real gap of `length` frames from the
 // marker's simulated gaps. Simulated gaps of the gap's own length give it
 // directly. Otherwise it is extrapolated from the longest shorter ones, with
 // the error growing as length^b: b fitted (log-log least squares) over the
-// shorter lengths, never below kMinGrowth (a drift that does not grow with
-// length is the exception, and assuming it would make a long gap look as
-// safe as a short one) nor above kMaxGrowth.
+// shorter lengths and bounded by error_growth (validate.h).
 MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
                      bool skip_direct = false) {
-  constexpr double kMinGrowth = 0.5, kMaxGrowth = 2.0;
   MethodScore sc;
   sc.method = method;
   auto at_length = [&](int l, bool own_only, double* mean, double* max) {
@@ -496,7 +505,9 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   double b = 1.0;
   const double den = n * sxx - sx * sx;
   if (n >= 2 && den > 1e-12) b = (n * sxy - sx * sy) / den;
-  b = std::min(kMaxGrowth, std::max(kMinGrowth, b));
+  bool interior = true;
+  for (const SimScore& s : sims) interior = interior && s.side == 0;
+  b = error_growth(b, length, longest, interior);
   const double level = (sy - b * sx) / n;
   sc.mean_error = std::exp(level + b * std::log(static_cast<double>(length)));
   sc.max_error = sc.mean_error * ratio;

@@ -22,6 +22,20 @@ std::vector<std::vector<MethodScore>> self_validate(
     const FillOptions& options, const DonorStats& stats, bool pca_blended,
     const ProgressFn& progress);
 
+// The exponent b of the error's growth with length (error ~ length^b) used to
+// extrapolate an estimate from simulated gaps of at most `longest` frames to a
+// gap of `length`: the one `fitted` over the simulated lengths, never below 0.5
+// (a drift that does not grow with length is the exception, and assuming it
+// would make a long gap look as safe as a short one) nor above 2. Far past
+// its simulated gaps (over 4x), an interior gap (a marker measured only in
+// short runs, a flickering one) gets at least 1: the growth fitted over short
+// lengths, where the fills interpolate, says little about the drift of a long
+// fill. On accuracy section 3 (seeds 1-2) such gaps were filled with a median
+// actual / expected of 0.85 (4-8x) and 1.23 (over 8x), 5.6 and 11 % of their
+// samples in gaps more than 3x + 2 mm off. (An edge gap extrapolates from its
+// half-of-the-measured-frames cap, and comes out pessimistic already.)
+double error_growth(double fitted, int length, int longest, bool interior);
+
 // The warning for an estimate extrapolated from shorter simulated gaps to
 // a gap of `gap_length` frames.
 std::string extrapolation_warning(const MethodScore& score, int gap_length);
