@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fill_checks.h"
+#include "auto.h"
 #include "validate.h"
 #include "gapless/fill.h"
 #include "gapless/io.h"
@@ -262,6 +263,21 @@ TEST(AutoTrust, FarPastItsSimulatedGapsAnInteriorGapsErrorGrowsAtLeastWithItsLen
   EXPECT_DOUBLE_EQ(error_growth(1.6, 57, 8, true), 1.6);
   // An edge gap keeps the fitted growth.
   EXPECT_DOUBLE_EQ(error_growth(0.5, 57, 8, false), 0.5);
+}
+
+TEST(AutoTrust, InterpolationOverAShortGapWinsOnItsEstimateAlone) {
+  // The model-average prior holds for model fills and for long gaps...
+  EXPECT_TRUE(model_average_first(Method::Pattern, 5, 100.0));
+  EXPECT_TRUE(model_average_first(Method::Rigid, 5, 100.0));
+  EXPECT_TRUE(model_average_first(Method::Spline, 11, 100.0));
+  EXPECT_TRUE(model_average_first(Method::Linear, 25, 240.0));
+  // ...not for interpolation over a tenth of a second or less.
+  EXPECT_FALSE(model_average_first(Method::Spline, 10, 100.0));
+  EXPECT_FALSE(model_average_first(Method::Linear, 24, 240.0));
+  EXPECT_FALSE(model_average_first(Method::Spline, 6, 65.05));
+  // No rate in the file: 10 frames.
+  EXPECT_FALSE(model_average_first(Method::Spline, 10, 0.0));
+  EXPECT_TRUE(model_average_first(Method::Spline, 11, 0.0));
 }
 
 // A held gap's reason and an accepted one's warning say the limit it was

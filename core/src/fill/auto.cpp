@@ -168,7 +168,8 @@ const Candidate* model_average(const std::vector<Candidate>& cs) {
 
 // Candidates in order: validated and on the body first, by
 // expected error (with the model-average prior), then the others.
-std::vector<const Candidate*> ranked(const std::vector<Candidate>& cs) {
+std::vector<const Candidate*> ranked(const std::vector<Candidate>& cs, const Gap& gap,
+                                     double rate) {
   std::vector<const Candidate*> good;
   for (const Candidate& c : cs)
     if (rankable(c)) good.push_back(&c);
@@ -177,7 +178,8 @@ std::vector<const Candidate*> ranked(const std::vector<Candidate>& cs) {
   });
   if (const Candidate* prior = model_average(cs)) {
     auto it = std::find(good.begin(), good.end(), prior);
-    if (!(key(good.front()->expected) < key(kSwitchMargin * prior->expected)))
+    if (model_average_first(good.front()->method, gap.length(), rate) &&
+        !(key(good.front()->expected) < key(kSwitchMargin * prior->expected)))
       std::rotate(good.begin(), it, it + 1);
   }
   return good;
@@ -242,6 +244,12 @@ std::string unfilled_reason(const std::vector<Candidate>& cs) {
 }
 
 }  // namespace
+
+bool model_average_first(Method best, int gap_length, double rate) {
+  if (best != Method::Linear && best != Method::Spline) return true;
+  const int short_gap = rate > 0 ? static_cast<int>(kShortGapSeconds * rate) : kShortGapFrames;
+  return gap_length > short_gap;
+}
 
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::vector<Gap>& gaps,
                              const DonorStats& stats, const FillChecks& checks,
@@ -354,7 +362,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       for (int a = 0; a < 3; ++a) scratch.at(f, gap.marker, a) = kNaN;
     cross_check(cs);
     range_penalty(cs);
-    const std::vector<const Candidate*> order = ranked(cs);
+    const std::vector<const Candidate*> order = ranked(cs, gap, original.rate);
 
     GapResult r;
     r.gap = gap;

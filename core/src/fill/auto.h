@@ -20,6 +20,21 @@
 
 namespace gapless {
 
+// The model average (blend, else pca) is put first unless another candidate
+// is clearly better (its expectation under half the average's): each
+// expectation rests on a few simulated gaps, and on the paper's balance trial
+// choosing on them alone picked rigid or pattern for long gaps where they
+// drift. Interpolation (linear, spline) over a short gap, of at most
+// kShortGapSeconds (kShortGapFrames where the file gives no rate), wins on
+// its estimate alone: the motion within a tenth of a second is what splines
+// follow, the estimate is also checked on the neighbours over the same
+// frames (and kept when higher), and the prior cost 6 % of auto's mean error
+// in gaps of up to 10 frames on accuracy section 3 (seeds 1-2; spline alone
+// was 10 % better than auto there). False: `best` wins on its estimate.
+constexpr double kShortGapSeconds = 0.1;
+constexpr int kShortGapFrames = 10;
+bool model_average_first(Method best, int gap_length, double rate);
+
 // `checks`: fill_checks of the trial before the fill (fill.cpp computes them
 // once for auto's choice and for the checks after it).
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& options, const std::vector<Gap>& gaps,
