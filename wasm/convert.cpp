@@ -99,6 +99,8 @@ val report_value(const FillReport& report, double mm) {
       score.set("maxErrorMm", e.max_error * mm);
       score.set("extrapolated", e.extrapolated);
       score.set("harder", e.harder);
+      score.set("shorterSimulated", e.shorter);
+      score.set("shorterLength", e.shorter_length);
       score.set("note", e.note);
       expected.call<void>("push", score);
     }

@@ -85,6 +85,8 @@ void write_gap(Text& s, const Trial& t, const GapResult& g, double mm, bool trai
         << ",\"max_error_mm\":" << rounded(e.max_error * mm, 4) << ",\"simulated\":" << e.simulated
         << ",\"length\":" << e.length << ",\"extrapolated\":" << (e.extrapolated ? "true" : "false")
         << ",\"harder\":" << rounded(e.harder, 3);
+    if (e.simulated > 0 && e.shorter > 0)
+      s << ",\"shorter_simulated\":" << e.shorter << ",\"shorter_length\":" << e.shorter_length;
     if (!e.note.empty()) s << ",\"note\":" << json_string(e.note);
     s << "}";
   }

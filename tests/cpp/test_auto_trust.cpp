@@ -10,6 +10,7 @@
 #include "validate.h"
 #include "gapless/fill.h"
 #include "gapless/io.h"
+#include "gapless/report.h"
 #include "synthetic.h"
 #include "test_data.h"
 
@@ -233,11 +234,11 @@ TEST(AutoTrust, AnEdgeGapKeepsItsSimulatedGapsWhenTheMarkerHasManyGaps) {
 TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {
   // A 100-frame end gap of a marker measured in 200 frames: one simulated
   // gap of 100 frames fits beside it, no second one (99 frames are left).
-  // The estimate also rests on gaps of half its length.
-  Trial t = synthetic_trial(300, 10, 4);
-  punch(t, 3, 200, 299);
+  // The estimate also rests on gaps of half its length, and says so.
   FillOptions o;
   o.method = Method::Auto;
+  Trial t = synthetic_trial(300, 10, 4);
+  punch(t, 3, 200, 299);
   Result<FillReport> r = fill(t, o);
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r->gaps.size(), 1u);
@@ -246,11 +247,32 @@ TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {
   for (Method m : {Method::Pca, Method::Local, Method::Blend}) {
     const MethodScore* s = score(end, m);
     ASSERT_NE(s, nullptr) << method_name(m);
-    EXPECT_GE(s->simulated, 2) << method_name(m) << ": one simulated gap of 100 frames and more of 50";
+    EXPECT_EQ(s->simulated, 1) << method_name(m) << ": one simulated gap of the gap's length";
     EXPECT_EQ(s->length, 100) << method_name(m);
+    EXPECT_GE(s->shorter, 1) << method_name(m) << ": and some of half its length";
+    EXPECT_EQ(s->shorter_length, 50) << method_name(m);
     EXPECT_FALSE(s->extrapolated) << method_name(m);
     EXPECT_TRUE(std::isfinite(s->mean_error) && s->mean_error > 0) << method_name(m);
   }
+  const std::string json = report_json(t, *r, o);
+  EXPECT_NE(json.find("\"shorter_simulated\":"), std::string::npos);
+  EXPECT_NE(json.find("\"shorter_length\":50"), std::string::npos);
+
+  // Neither an edge gap with room for two of its length nor an interior gap
+  // gets one.
+  Trial s14 = synthetic_trial(60, 10, 4);
+  punch(s14, 3, 46, 59);  // 14 frames, measured in 46
+  Result<FillReport> r14 = fill(s14, o);
+  ASSERT_TRUE(r14.ok());
+  ASSERT_EQ(r14->gaps.size(), 1u);
+  Trial in = synthetic_trial(300, 10, 4);
+  punch(in, 3, 100, 199);
+  Result<FillReport> ri = fill(in, o);
+  ASSERT_TRUE(ri.ok());
+  ASSERT_EQ(ri->gaps.size(), 1u);
+  for (const FillReport* rep : {&*r14, &*ri})
+    for (const MethodScore& e : rep->gaps.front().expected)
+      EXPECT_EQ(e.shorter, 0) << method_name(e.method);
 }
 
 TEST(AutoTrust, FarPastItsSimulatedGapsAnInteriorGapsErrorGrowsAtLeastWithItsLength) {

@@ -35,6 +35,17 @@ describe('gap colour by expected error', () => {
     );
   });
 
+  it('says when an edge gap with one simulated gap of its length also rests on shorter ones', () => {
+    const second = { ...score('blend', 2.4, 100, 1), shorterSimulated: 2, shorterLength: 50 };
+    const gap = { method: 'blend', filled: true, expected: [second] };
+    expect(classifyGap(gap).text).toBe(
+      'filled by blend, expected error 2.40 mm (max 4.80 mm; 1 simulated gap of 100 frames and 2 shorter (up to 50))',
+    );
+    // no second opinion: nothing more to say
+    const one = { method: 'blend', filled: true, expected: [{ ...score('blend', 2.4, 100, 1), shorterSimulated: 0 }] };
+    expect(classifyGap(one).text).toBe('filled by blend, expected error 2.40 mm (max 4.80 mm; 1 simulated gap of 100 frames)');
+  });
+
   it('green < 2 mm, amber < 10 mm, red from 10 mm or not filled, grey when not validated', () => {
     const filled = (mean) => ({ method: 'spline', filled: true, expected: [score('spline', mean, 10)] });
     expect(classifyGap(filled(1.999)).key).toBe('good');

@@ -118,6 +118,11 @@ struct MethodScore {
   // The simulated gaps were shorter than the real gap: the error is
   // extrapolated from them to the real length (see validate.cpp).
   bool extrapolated = false;
+  // An edge gap with room for only one simulated gap of its length: that
+  // one (`simulated` 1) and `shorter` shorter ones of its own, of up to
+  // `shorter_length` frames, whose extrapolated error the estimate also rests
+  // on (a second opinion, validate.cpp). 0 otherwise.
+  int shorter = 0, shorter_length = 0;
   // The estimate was multiplied by this: how much harder the real gap's
   // frames move than its simulated gaps' (1: as hard or easier, or unknown).
   double harder = 1;

@@ -247,8 +247,8 @@ std::string unfilled_reason(const std::vector<Candidate>& cs) {
 
 bool model_average_first(Method best, int gap_length, double rate) {
   if (best != Method::Linear && best != Method::Spline) return true;
-  const int short_gap = rate > 0 ? static_cast<int>(kShortGapSeconds * rate) : kShortGapFrames;
-  return gap_length > short_gap;
+  // In double: no cast of a huge rate (the readers only refuse rates <= 0).
+  return rate > 0 ? gap_length > kShortGapSeconds * rate : gap_length > kShortGapFrames;
 }
 
 Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::vector<Gap>& gaps,

@@ -28,7 +28,7 @@ namespace gapless {
 // kShortGapSeconds (kShortGapFrames where the file gives no rate), wins on
 // its estimate alone: the motion within a tenth of a second is what splines
 // follow, the estimate is also checked on the neighbours over the same
-// frames (and kept when higher), and the prior cost 6 % of auto's mean error
+// frames where a neighbour qualifies (and kept when higher), and the prior cost 6 % of auto's mean error
 // in gaps of up to 10 frames on accuracy section 3 (seeds 1-2; spline alone
 // was 10 % better than auto there). False: `best` wins on its estimate.
 constexpr double kShortGapSeconds = 0.1;

@@ -395,8 +395,8 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
     if (shortest == longest_placed && shortest >= 8 && shortest < gaps[i].length())
       place(i, shortest / 2, positions(i), false);
     else if (edge_gap(i) && shortest == longest_placed && at_longest == 1 &&
-             shortest >= kSecondOpinionMin)
-      place(i, shortest / 2, positions(i), false);  // a second opinion (see estimate_for)
+             shortest == gaps[i].length() && shortest >= kSecondOpinionMin)
+      place(i, shortest / 2, positions(i), false);  // see second_opinion
   }
   std::vector<size_t> idx(plan.sim.size());
   for (size_t k = 0; k < idx.size(); ++k) idx[k] = k;
@@ -434,8 +434,11 @@ namespace {
 // directly. Otherwise it is extrapolated from the longest shorter ones, with
 // the error growing as length^b: b fitted (log-log least squares) over the
 // shorter lengths and bounded by error_growth (validate.h).
+// `interior`: the real gap has both sides measured (error_growth).
+// `skip_direct`: extrapolate from the shorter simulated gaps even where some
+// are of the gap's own length (second_opinion).
 MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                     bool skip_direct = false) {
+                     bool interior, bool skip_direct = false) {
   MethodScore sc;
   sc.method = method;
   auto at_length = [&](int l, bool own_only, double* mean, double* max) {
@@ -505,8 +508,6 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   double b = 1.0;
   const double den = n * sxx - sx * sx;
   if (n >= 2 && den > 1e-12) b = (n * sxy - sx * sy) / den;
-  bool interior = true;
-  for (const SimScore& s : sims) interior = interior && s.side == 0;
   b = error_growth(b, length, longest, interior);
   const double level = (sy - b * sx) / n;
   sc.mean_error = std::exp(level + b * std::log(static_cast<double>(length)));
@@ -520,26 +521,32 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
 // An edge gap judged on a single simulated gap of its own length (no room
 // for a second) rests on one draw: on accuracy section 3 (seeds 1-2), 7 % of
 // the filled samples of such gaps over 200 frames lay in gaps more than
-// 3x + 2 mm off, against 0.5 % on two. It also gets simulated gaps of half its
-// length, and its expected error is the geometric mean of that one draw and
-// the error extrapolated from the shorter ones: a second opinion that moves
-// the estimate halfway (in log) towards it, either way.
+// 3x + 2 mm off, against 0.5 % on two. When it also has shorter simulated
+// gaps of its own (placed where its measured frames left no room for its
+// length, as for a marker missing at both ends, or by plan_simulations for
+// this, half its length, for a gap of kSecondOpinionMin frames or more), its
+// expected error is the geometric mean of that one draw and the error
+// extrapolated from the shorter ones: a second opinion that moves the
+// estimate halfway (in log) towards it, either way. Where either is 0 (a
+// fill exact but for rounding) the draw stands alone.
 MethodScore second_opinion(Method method, size_t gap, int length,
                            const std::vector<SimScore>& sims, MethodScore direct) {
   if (direct.simulated != 1 || direct.extrapolated || direct.length != length) return direct;
   int own = 0;
-  bool shorter_own = false;
+  std::vector<SimScore> shorter_own;
   for (const SimScore& s : sims) {
     if (s.owner != gap || !std::isfinite(s.mean)) continue;
     own += s.length == length;
-    shorter_own = shorter_own || s.length < length;
+    if (s.length < length) shorter_own.push_back(s);
   }
-  if (own != 1 || !shorter_own) return direct;
-  const MethodScore shorter = estimate(method, gap, length, sims, true);
-  if (shorter.simulated == 0) return direct;
+  if (own != 1 || shorter_own.empty()) return direct;
+  const MethodScore shorter = estimate(method, gap, length, shorter_own, false, true);
+  if (shorter.simulated == 0 || !(shorter.mean_error > 0) || !(direct.mean_error > 0))
+    return direct;
   direct.mean_error = std::sqrt(direct.mean_error * shorter.mean_error);
   direct.max_error = std::max(direct.max_error, shorter.max_error);
-  direct.simulated += shorter.simulated;
+  direct.shorter = shorter.simulated;
+  direct.shorter_length = shorter.length;
   return direct;
 }
 
@@ -553,10 +560,11 @@ MethodScore estimate_for(Method method, size_t gap, const Gap& real,
   std::vector<SimScore> same;
   for (const SimScore& s : sims)
     if (s.side == side_of(real)) same.push_back(s);
-  MethodScore sc = estimate(method, gap, real.length(), same);
-  if (side_of(real) != 0) return second_opinion(method, gap, real.length(), same, sc);
+  const bool interior = side_of(real) == 0;
+  MethodScore sc = estimate(method, gap, real.length(), same, interior);
+  if (!interior) return second_opinion(method, gap, real.length(), same, sc);
   if (sc.simulated > 0 || same.size() == sims.size()) return sc;
-  return estimate(method, gap, real.length(), sims);
+  return estimate(method, gap, real.length(), sims, interior);
 }
 
 }  // namespace

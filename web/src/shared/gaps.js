@@ -99,8 +99,12 @@ export function classifyGap(
   // The core scales an estimate up where the gap moves harder than its
   // simulated gaps (the report's `harder`); the basis says by how much.
   const harder = e.score && e.score.harder >= 1.05 ? `, scaled ×${e.score.harder.toFixed(1)} for harder motion` : '';
+  // An edge gap with room for one simulated gap of its length also rests on
+  // shorter ones (the core's second opinion).
+  const k = e.score && e.score.shorterSimulated > 0 ? e.score.shorterSimulated : 0;
+  const shorter = k ? ` and ${k} shorter (up to ${e.score.shorterLength})` : '';
   const basis = e.score
-    ? `(${max}${n} simulated gap${n === 1 ? '' : 's'} of ${len} frame${len === 1 ? '' : 's'}${harder})`
+    ? `(${max}${n} simulated gap${n === 1 ? '' : 's'} of ${len} frame${len === 1 ? '' : 's'}${shorter}${harder})`
     : '';
   return {
     key,
