@@ -302,6 +302,52 @@ TEST(AutoTrust, InterpolationOverAShortGapWinsOnItsEstimateAlone) {
   EXPECT_TRUE(model_average_first(Method::Spline, 11, 0.0));
 }
 
+TEST(AutoTrust, AFillNoOtherCandidateMakesIsHeldToHalfTheLimit) {
+  // Two markers: of the candidates only pattern fills an end gap (linear and
+  // spline need both sides, pca, rigid, local and blend more markers).
+  Trial t = synthetic_trial(600, 2, 5);
+  punch(t, 0, 480, 599);
+  FillOptions o;
+  o.method = Method::Auto;
+  o.max_expected_error_mm = 1e9;
+  Trial free = t;
+  Result<FillReport> r = fill(free, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->gaps.size(), 1u);
+  ASSERT_TRUE(r->gaps[0].filled) << r->gaps[0].reason;
+  ASSERT_EQ(r->gaps[0].method, Method::Pattern);
+  int filled = 0;
+  for (const MethodScore& e : r->gaps[0].expected) filled += e.note.rfind("does not fill", 0) != 0;
+  EXPECT_EQ(filled, 1) << "only pattern fills it";
+  const double e = r->gaps[0].expected_mean;  // mm
+  ASSERT_TRUE(e > 0 && std::isfinite(e));
+
+  // Under a limit it clears, but not by half: held, with the reason.
+  o.max_expected_error_mm = 1.5 * e;
+  Trial held = t;
+  Result<FillReport> h = fill(held, o);
+  ASSERT_TRUE(h.ok());
+  const GapResult& g = h->gaps[0];
+  EXPECT_FALSE(g.filled);
+  EXPECT_TRUE(g.over_limit);
+  EXPECT_EQ(g.held_method, Method::Pattern);
+  EXPECT_DOUBLE_EQ(g.held_limit_mm, 0.75 * e);
+  EXPECT_NE(g.reason.find("(half the limit for a fill with a warning: only pattern fills this "
+                          "gap: no other candidate checks its fill)"),
+            std::string::npos)
+      << g.reason;
+  for (int f = 480; f <= 599; ++f) EXPECT_TRUE(held.missing(f, 0));
+
+  // Under twice its expectation: filled, with no such warning.
+  o.max_expected_error_mm = 3 * e;
+  Trial ok = t;
+  Result<FillReport> k = fill(ok, o);
+  ASSERT_TRUE(k.ok());
+  EXPECT_TRUE(k->gaps[0].filled);
+  for (const std::string& w : k->gaps[0].warnings)
+    EXPECT_EQ(w.find("no other candidate"), std::string::npos) << w;
+}
+
 // A held gap's reason and an accepted one's warning say the limit it was
 // held to, which may be half of the fill's and finer than a tenth of a mm.
 TEST(AutoTrust, AHeldGapSaysTheLimitItWasHeldTo) {

@@ -220,13 +220,25 @@ std::string mm_text(double file_units, double mm_per) {
 
 // The first warning of `best`'s own that holds it to kWarnedShare of the
 // limit (empty if none): the estimate raised by the segment, the harder
-// motion. The checks of the written fill follow in fill() (hold_if_warned).
-std::string warned_check(const Candidate& best, const GapResult& r, double mm) {
+// motion, no other candidate to check it against. The checks of the written
+// fill follow in fill() (hold_if_warned).
+std::string warned_check(const Candidate& best, const std::vector<Candidate>& cs,
+                         const GapResult& r, double mm) {
   if (best.segmented && best.segment * mm >= kSegmentWarnMm)
     return segment_raise_warning(best.segment, best.segment, mm);
   std::vector<std::string> harder;
   add_harder_warning(best.score, r.expected_mean * mm, &harder);
-  return harder.empty() ? std::string() : harder.front();
+  if (!harder.empty()) return harder.front();
+  // A fill no other candidate makes is checked by nothing but its simulated
+  // gaps (cross_check needs another): on accuracy section 3 (5 seeds), a
+  // third of the samples of such fills expected at 12.5-25 mm lay in gaps
+  // more than 25 mm off, against 2 % where three or more candidates filled.
+  int filled = 0;
+  for (const Candidate& c : cs) filled += c.filled();
+  if (filled == 1)
+    return "only " + std::string(method_name(best.method)) +
+           " fills this gap: no other candidate checks its fill";
+  return std::string();
 }
 
 // Why no candidate filled the gap, said once per distinct reason.
@@ -438,7 +450,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     // clear kWarnedShare of the limit.
     std::string failed;
     if (!over && key(r.expected_mean) > key(kWarnedShare * limit)) {
-      failed = warned_check(best, r, mm);
+      failed = warned_check(best, cs, r, mm);
       over = !failed.empty();
     }
     if (over) {
