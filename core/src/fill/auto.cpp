@@ -293,9 +293,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     std::vector<std::vector<double>> kept(gaps.size());
     for (size_t i = 0; i < gaps.size(); ++i)
       if (reason[i].empty()) copy_out(work, gaps[i], &kept[i]);
-    for (const Gap& g : gaps)
-      for (int f = g.start; f <= g.end; ++f)
-        for (int a = 0; a < 3; ++a) work.at(f, g.marker, a) = kNaN;
+    for (const Gap& g : gaps) clear_gap(work, g);
     return kept;
   };
   // The PCA fills every gap of a marker at once: run it once, use it per gap.
@@ -370,8 +368,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       cs.push_back(std::move(c));
     }
     // The scratch copy's gap back to missing for the next gap's candidates.
-    for (int f = gap.start; f <= gap.end; ++f)
-      for (int a = 0; a < 3; ++a) scratch.at(f, gap.marker, a) = kNaN;
+    clear_gap(scratch, gap);
     cross_check(cs);
     range_penalty(cs);
     const std::vector<const Candidate*> order = ranked(cs, gap, original.rate);

@@ -20,17 +20,15 @@
 
 namespace gapless {
 
-// The model average (blend, else pca) is put first unless another candidate
-// is clearly better (its expectation under half the average's): each
-// expectation rests on a few simulated gaps, and on the paper's balance trial
-// choosing on them alone picked rigid or pattern for long gaps where they
-// drift. Interpolation (linear, spline) over a short gap, of at most
-// kShortGapSeconds (kShortGapFrames where the file gives no rate), wins on
-// its estimate alone: the motion within a tenth of a second is what splines
-// follow, the estimate is also checked on the neighbours over the same
-// frames where a neighbour qualifies (and kept when higher), and the prior cost 6 % of auto's mean error
-// in gaps of up to 10 frames on accuracy section 3 (seeds 1-2; spline alone
-// was 10 % better than auto there). False: `best` wins on its estimate.
+// Whether auto's model-average prior (kSwitchMargin in auto.cpp) applies
+// when `best` has the lowest estimate. Not for interpolation (linear,
+// spline) over a gap of at most kShortGapSeconds (kShortGapFrames where the
+// file gives no rate): it wins on its estimate alone. Within a tenth of a
+// second the motion is what splines follow, the estimate is also checked on
+// the neighbours over the same frames where a neighbour qualifies (and kept
+// when higher), and the prior cost 6 % of auto's mean error in gaps of up to
+// 10 frames on accuracy section 3 (seeds 1-2; spline alone was 10 % better
+// than auto there).
 constexpr double kShortGapSeconds = 0.1;
 constexpr int kShortGapFrames = 10;
 bool model_average_first(Method best, int gap_length, double rate);

@@ -52,8 +52,7 @@ void unfill_if_unstorable(Trial& trial, GapResult& r) {
     for (int a = 0; a < 3; ++a) {
       const double v = trial.at(f, g.marker, a);
       if (s.storable(v)) continue;
-      for (int ff = g.start; ff <= g.end; ++ff)
-        for (int aa = 0; aa < 3; ++aa) trial.at(ff, g.marker, aa) = kNaN;
+      clear_gap(trial, g);
       r.filled = false;
       r.reason = "the fill reaches " + format_shortest(v) + " " + trial.units +
                  " (frame " +

@@ -395,8 +395,7 @@ bool hold_if_warned(Trial& t, const FillOptions& opt, const std::string& warning
   r.reason = reason;
   r.held_method = r.method;
   copy_out(t, g, &r.held);
-  for (int f = g.start; f <= g.end; ++f)
-    for (int a = 0; a < 3; ++a) t.at(f, g.marker, a) = kNaN;
+  clear_gap(t, g);
   r.method = Method::Auto;
   r.filled = false;
   r.over_limit = true;

@@ -1,6 +1,7 @@
 #include "methods.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "interpolate.h"
 #include "pca_fill.h"
@@ -26,6 +27,11 @@ void copy_out(const Trial& t, const Gap& g, std::vector<double>* out) {
 void copy_in(Trial& t, const Gap& g, const std::vector<double>& xyz) {
   for (int f = g.start; f <= g.end; ++f)
     for (int a = 0; a < 3; ++a) t.at(f, g.marker, a) = xyz[(f - g.start) * 3 + a];
+}
+
+void clear_gap(Trial& t, const Gap& g) {
+  for (int f = g.start; f <= g.end; ++f)
+    for (int a = 0; a < 3; ++a) t.at(f, g.marker, a) = std::numeric_limits<double>::quiet_NaN();
 }
 
 ProgressFn progress_part(const ProgressFn& progress, int base, int span, int total) {

@@ -43,6 +43,8 @@ Trial coordinates_only(const Trial& trial);
 // out of `t`, and back into it.
 void copy_out(const Trial& t, const Gap& g, std::vector<double>* out);
 void copy_in(Trial& t, const Gap& g, const std::vector<double>& xyz);
+// The gap's samples of marker g.marker in `t` missing (NaN) again.
+void clear_gap(Trial& t, const Gap& g);
 
 // Blend's two-model average of a pca and a local fill.
 inline double blend_average(double pca, double local) { return 0.5 * (pca + local); }

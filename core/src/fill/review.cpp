@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "fill_checks.h"
+#include "methods.h"
 
 namespace gapless {
 
@@ -17,21 +18,10 @@ const Alternative* alternative(const GapResult& r, Method m) {
   return nullptr;
 }
 
-// Writes `xyz` into the gap's samples of `t`, which are all missing there.
-void write_gap(Trial& t, const Gap& g, const std::vector<double>& xyz) {
-  for (int f = g.start; f <= g.end; ++f)
-    for (int a = 0; a < 3; ++a) t.at(f, g.marker, a) = xyz[(f - g.start) * 3 + a];
-}
-
-void clear_gap(Trial& t, const Gap& g) {
-  for (int f = g.start; f <= g.end; ++f)
-    for (int a = 0; a < 3; ++a) t.at(f, g.marker, a) = kNaN;
-}
-
 // The gap as a fill now holds it: status, expectation and checks reset.
 void refill(Trial& t, GapResult& r, Method m, const std::vector<double>& xyz, double mean,
             double max, std::vector<std::string>* trial_warnings) {
-  write_gap(t, r.gap, xyz);
+  copy_in(t, r.gap, xyz);
   r.filled = true;
   r.reason.clear();
   r.method = m;
@@ -79,7 +69,7 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
     if (!r.filled) continue;
     const Alternative* own = alternative(r, r.method);
     if (!own) return make_error("the fill kept no alternatives to review (keep_alternatives)");
-    write_gap(t, r.gap, own->xyz);
+    copy_in(t, r.gap, own->xyz);
   }
   for (const GapDecision& d : decisions) {
     if (d.gap >= report.gaps.size())

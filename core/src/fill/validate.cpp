@@ -382,16 +382,14 @@ SimPlan plan_simulations(const Trial& trial, int m, const std::vector<Gap>& gaps
   // (a long end gap whose full-length simulated gaps found no room beside the
   // other end's). Half as long again, so that there are two.
   for (size_t i : order) {
-    int shortest = 0, longest_placed = 0;
+    int shortest = 0, longest_placed = 0, at_longest = 0;
     for (size_t k = 0; k < plan.sim.size(); ++k)
       if (plan.owner[k] == i) {
         const int l = plan.sim[k].length();
         shortest = shortest ? std::min(shortest, l) : l;
-        longest_placed = std::max(longest_placed, l);
+        if (l > longest_placed) longest_placed = l, at_longest = 0;
+        at_longest += l == longest_placed;
       }
-    int at_longest = 0;
-    for (size_t k = 0; k < plan.sim.size(); ++k)
-      at_longest += plan.owner[k] == i && plan.sim[k].length() == longest_placed;
     if (shortest == longest_placed && shortest >= 8 && shortest < gaps[i].length())
       place(i, shortest / 2, positions(i), false);
     else if (edge_gap(i) && shortest == longest_placed && at_longest == 1 &&
@@ -435,10 +433,8 @@ namespace {
 // the error growing as length^b: b fitted (log-log least squares) over the
 // shorter lengths and bounded by error_growth (validate.h).
 // `interior`: the real gap has both sides measured (error_growth).
-// `skip_direct`: extrapolate from the shorter simulated gaps even where some
-// are of the gap's own length (second_opinion).
 MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                     bool interior, bool skip_direct = false) {
+                     bool interior) {
   MethodScore sc;
   sc.method = method;
   auto at_length = [&](int l, bool own_only, double* mean, double* max) {
@@ -451,15 +447,13 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
     return n;
   };
   double mean = 0, max = 0;
-  if (!skip_direct) {
-    if (int n = at_length(length, true, &mean, &max)) {
-      sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
-      return sc;
-    }
-    if (int n = at_length(length, false, &mean, &max)) {  // another gap of the same length
-      sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
-      return sc;
-    }
+  if (int n = at_length(length, true, &mean, &max)) {
+    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+    return sc;
+  }
+  if (int n = at_length(length, false, &mean, &max)) {  // another gap of the same length
+    sc.mean_error = mean, sc.max_error = max, sc.simulated = n, sc.length = length;
+    return sc;
   }
   std::vector<int> shorter, longer;
   for (const SimScore& s : sims) {
@@ -540,7 +534,7 @@ MethodScore second_opinion(Method method, size_t gap, int length,
     if (s.length < length) shorter_own.push_back(s);
   }
   if (own != 1 || shorter_own.empty()) return direct;
-  const MethodScore shorter = estimate(method, gap, length, shorter_own, false, true);
+  const MethodScore shorter = estimate(method, gap, length, shorter_own, false);
   if (shorter.simulated == 0 || !(shorter.mean_error > 0) || !(direct.mean_error > 0))
     return direct;
   direct.mean_error = std::sqrt(direct.mean_error * shorter.mean_error);
