@@ -1,7 +1,9 @@
 #include "args.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
+#include <thread>
 
 #include "gapless/options.h"
 
@@ -23,6 +25,8 @@ std::string usage() {
          "    (the other trials' frames, matched by marker name, train the models and the\n"
          "    validation; only FILE's frames are written)\n"
          "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
+         "  fill and evaluate: --threads N        threads per file (default: the cores, shared\n"
+         "                                       among --jobs); the result is the same for any N\n"
          "  gapless --version\n"
          "every command:\n"
          "  --zeros-missing                      TRC: a marker at exactly 0,0,0 is a gap\n"
@@ -76,6 +80,17 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
     }
   }
   return a;
+}
+
+int threads(const Args& a, int jobs) {
+  if (a.has("--threads")) {
+    const int n = whole_number("--threads", a.get("--threads"));
+    if (n < 1) throw UsageError{"--threads expects a whole number >= 1"};
+    return n;
+  }
+  constexpr int kMostByDefault = 8;
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min(kMostByDefault, cores) / std::max(1, jobs));
 }
 
 gapless::FillOptions fill_options(const Args& a) {

@@ -38,6 +38,9 @@ Args parse_args(int argc, char** argv, const std::vector<std::string>& switches,
 
 // The core's defaults with the command line's fill options applied.
 gapless::FillOptions fill_options(const Args& args);
+// Threads per file: --threads N, else the machine's cores (at most 8) shared
+// among `jobs` files filled at a time.
+int threads(const Args& args, int jobs);
 
 // A whole number from a flag's text. Throws UsageError.
 int whole_number(const std::string& flag, const std::string& text);

@@ -95,10 +95,10 @@ int cmd_info(int argc, char** argv) {
 
 int cmd_fill(int argc, char** argv) {
   const cli::Args a =
-      cli::parse_args(argc, argv, {"--force"}, {"-o", "--report", "--jobs"}, true, true);
+      cli::parse_args(argc, argv, {"--force"}, {"-o", "--report", "--jobs", "--threads"}, true, true);
   if (a.positional.empty()) throw UsageError{"fill takes FILE (or several FILEs or FOLDERs and -o DIR)"};
   if (!a.has("-o")) throw UsageError{"fill needs -o OUT"};
-  const FillOptions opt = cli::fill_options(a);
+  FillOptions opt = cli::fill_options(a);
   const std::string out = a.get("-o");
   bool batch = a.positional.size() > 1 || out.back() == '/' || is_dir(out) || a.has("--jobs") ||
                a.has("--force");
@@ -112,6 +112,12 @@ int cmd_fill(int argc, char** argv) {
     if (!cli::read_training(a.train, a.read, &train, &code)) return code;
   }
   const std::vector<cli::TrainingFile>* training = a.train.empty() ? nullptr : &train;
+  int jobs = 1;
+  if (a.has("--jobs")) {
+    jobs = cli::whole_number("--jobs", a.get("--jobs"));
+    if (jobs < 1) throw UsageError{"--jobs expects a whole number >= 1"};
+  }
+  opt.threads = cli::threads(a, jobs);
   if (!batch) {
     std::vector<cli::Output> outputs = {{"-o", out}};
     if (a.has("--report")) outputs.push_back({"--report", a.get("--report")});
@@ -127,10 +133,7 @@ int cmd_fill(int argc, char** argv) {
   b.report_dir = a.get("--report");
   if (b.report_dir.size() > 1 && b.report_dir.back() == '/') b.report_dir.pop_back();
   b.force = a.has("--force");
-  if (a.has("--jobs")) {
-    b.jobs = cli::whole_number("--jobs", a.get("--jobs"));
-    if (b.jobs < 1) throw UsageError{"--jobs expects a whole number >= 1"};
-  }
+  b.jobs = jobs;
   for (const std::string& d : {b.out_dir, b.report_dir})
     if (!d.empty() && exists(d) && !is_dir(d))
       return cli::fail(kUsage, d + ": with several inputs or a folder, -o and --report name folders");
@@ -140,12 +143,14 @@ int cmd_fill(int argc, char** argv) {
 }
 
 int cmd_evaluate(int argc, char** argv) {
-  const cli::Args a = cli::parse_args(argc, argv, {"--json"}, {"--marker", "--keep-frames"}, true);
+  const cli::Args a =
+      cli::parse_args(argc, argv, {"--json"}, {"--marker", "--keep-frames", "--threads"}, true);
   if (a.positional.size() != 1) throw UsageError{"evaluate takes one FILE"};
   if (!a.has("--marker") || !a.has("--keep-frames"))
     throw UsageError{"evaluate needs --marker NAME and --keep-frames N"};
   const int keep = cli::whole_number("--keep-frames", a.get("--keep-frames"));
-  const FillOptions opt = cli::fill_options(a);
+  FillOptions opt = cli::fill_options(a);
+  opt.threads = cli::threads(a, 1);
   Trial t;
   int code = 0;
   if (!read_input(a.positional[0], a.read, &t, &code)) return code;

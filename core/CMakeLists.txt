@@ -59,7 +59,8 @@ if(EMSCRIPTEN)
   # The format readers' header and layout logic is branchy code that runs
   # once per file, and the fill's bookkeeping (auto's choice, validation's
   # planning and scoring, the dispatcher) runs once per gap, and joining
-  # training trials (train) and finding the gaps (gaps) once per fill:
+  # training trials (train) and finding the gaps (gaps) once per fill, as do
+  # the progress (progress) and the loop over a fill's pieces (parallel):
   # optimised for size they keep the module inside its 600 KB budget (train
   # and gaps at -Oz: 6 KB). The per-cell loops
   # (text_util.cpp) and the numerical work (pca_fill, donor_fill,
@@ -71,14 +72,23 @@ if(EMSCRIPTEN)
             reader_util)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/io/${f}.cpp)
   endforeach()
-  foreach(f auto fill_checks validate fill methods review train)
+  foreach(f auto fill_checks validate fill methods review train parallel)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/fill/${f}.cpp)
   endforeach()
-  foreach(f evaluate options report json gaps version)
+  foreach(f evaluate options report json gaps version progress)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/${f}.cpp)
   endforeach()
   set_source_files_properties(${GAPLESS_SIZE_SOURCES} DIRECTORY ${GAPLESS_CORE}
                               PROPERTIES COMPILE_OPTIONS -Oz)
+endif()
+
+# Native builds run a fill's independent pieces on threads (parallel.h); the
+# wasm build has none and runs them in order, to the same bits.
+if(NOT EMSCRIPTEN)
+  find_package(Threads REQUIRED)
+  target_compile_definitions(gapless_fill PRIVATE GAPLESS_THREADS=1)
+  target_compile_definitions(gapless_core PUBLIC GAPLESS_THREADS=1)
+  target_link_libraries(gapless_core PUBLIC Threads::Threads)
 endif()
 
 # The internal headers, for the tests and benchmarks that exercise the parts.

@@ -172,5 +172,33 @@ TEST_F(Cli, EvaluateRunsThePapersProtocol) {
   EXPECT_NE(r.out.find("% ROM"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, ThreadsChangeNeitherTheFileNorTheReport) {
+  const std::string in = gapped_trc();
+  std::string first_file, first_report;
+  for (const char* threads : {"1", "3"}) {
+    SCOPED_TRACE(threads);
+    const std::string out = tmp_ + "/out" + threads + ".trc", rep = tmp_ + "/r" + threads + ".json";
+    CliRun r = run_cli("fill " + in + " -o " + out + " --report " + rep + " --threads " + threads);
+    ASSERT_EQ(r.code, 0) << r.out;
+    // The report names its output: the rest must be the same.
+    std::string report = testing::read_file(rep);
+    const size_t at = report.find(out.substr(tmp_.size() + 1));
+    ASSERT_NE(at, std::string::npos);
+    report.erase(at, out.size() - tmp_.size() - 1);
+    if (first_file.empty()) {
+      first_file = testing::read_file(out), first_report = report;
+      EXPECT_NE(first_file, testing::read_file(in));  // something was filled
+    } else {
+      EXPECT_EQ(testing::read_file(out), first_file);
+      EXPECT_EQ(report, first_report);
+    }
+  }
+  for (const char* bad : {"0", "-2", "two"}) {
+    CliRun r = run_cli("fill " + in + " -o " + tmp_ + "/x.trc --threads " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--threads"), std::string::npos) << r.out;
+  }
+}
+
 }  // namespace
 }  // namespace gapless

@@ -2,6 +2,7 @@
 // (2013), and linear / cubic-spline interpolation.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <limits>
 #include <string>
@@ -83,6 +84,15 @@ struct FillOptions {
   // and all of this many of those (validate.cpp): for the estimate only,
   // never for the fill.
   int validation_frames = 10000;
+  // Threads the fill may use for its independent pieces (each marker's
+  // validation, local's segment PCAs). The result is the same bits for any
+  // number, and the same as the page's, which runs on one; so it is no fill
+  // option (not in the report, nor in a batch's stamps). Native builds only.
+  int threads = 1;
+  // Bytes a thread may take for a working copy of the whole trial of its own
+  // (a marker's validation on the whole trial); beyond that one copy serves
+  // the markers in turn.
+  size_t thread_copy_bytes = size_t{64} << 20;
   // auto writes no fill whose expected mean error is above this (mm, in any
   // file units); such a gap stays a gap, its best fill held in the report.
   // Single methods fill regardless and report the same kind of expectation.

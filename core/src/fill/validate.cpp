@@ -12,6 +12,7 @@
 #include "gapless/progress.h"
 #include "interpolate.h"
 #include "methods.h"
+#include "parallel.h"
 #include "pca_fill.h"
 #include "same_math.h"
 
@@ -614,20 +615,20 @@ std::vector<std::vector<size_t>> sim_groups(const std::vector<Gap>& sim, int mea
 class MarkerSims {
  public:
   MarkerSims(const Trial& trial, Trial& w, int m, const std::vector<Gap>& gaps,
-             const std::vector<size_t>& real, SimPlan plan,
-             std::map<size_t, std::vector<char>> donors, const FillOptions& opt,
+             const std::vector<size_t>& real, const SimPlan& plan,
+             const std::map<size_t, std::vector<char>>& donors, const FillOptions& opt,
              const DonorStats& stats, bool pca_blended, int measured)
       : trial_(trial),
         w_(w),
         m_(m),
         gaps_(gaps),
         real_(real),
-        sim_(std::move(plan.sim)),
-        owner_(std::move(plan.owner)),
+        sim_(plan.sim),
+        owner_(plan.owner),
         opt_(opt),
         stats_(stats),
         pca_blended_(pca_blended),
-        donors_(std::move(donors)) {
+        donors_(donors) {
     for (const Gap& g : sim_)
       for (int f = g.start; f <= g.end; ++f)
         for (int a = 0; a < 3; ++a) truth_.push_back(trial.at(f, m, a));
@@ -656,7 +657,7 @@ class MarkerSims {
         for (size_t k : group) {
           heartbeat();
           apply_method(method, w_, w_, {sim_[k]}, opt_, stats_,
-                       {pca_blended_, &donors_[owner_[k]]});
+                       {pca_blended_, &donors_.at(owner_[k])});
           result[k] = score_sim(k, nullptr);
           set_missing(sim_[k]);
         }
@@ -678,7 +679,7 @@ class MarkerSims {
     const int num_markers = static_cast<int>(trial_.num_markers());
     for (size_t k : group) {
       set_missing(sim_[k]);
-      const std::vector<char>& ok = donors_[owner_[k]];
+      const std::vector<char>& ok = donors_.at(owner_[k]);
       for (int d = 0; d < num_markers; ++d)
         if (d != m_ && !ok[d])
           for (int f = sim_[k].start; f <= sim_[k].end; ++f)
@@ -718,7 +719,7 @@ class MarkerSims {
     } else if (method == Method::Local) {
       std::vector<Gap> sims;
       std::vector<const std::vector<char>*> allowed;
-      for (size_t k : group) sims.push_back(sim_[k]), allowed.push_back(&donors_[owner_[k]]);
+      for (size_t k : group) sims.push_back(sim_[k]), allowed.push_back(&donors_.at(owner_[k]));
       const std::vector<std::string> why = fill_local(w_, w_, sims, opt_, stats_, allowed);
       if (opt_.blend)
         for (size_t j = 0; j < sims.size(); ++j)
@@ -751,12 +752,12 @@ class MarkerSims {
   const int m_;
   const std::vector<Gap>& gaps_;
   const std::vector<size_t>& real_;
-  const std::vector<Gap> sim_;
-  const std::vector<size_t> owner_;
+  const std::vector<Gap>& sim_;
+  const std::vector<size_t>& owner_;
   const FillOptions& opt_;
   const DonorStats& stats_;
   const bool pca_blended_;
-  std::map<size_t, std::vector<char>> donors_;
+  const std::map<size_t, std::vector<char>>& donors_;
   std::vector<double> truth_;
   std::vector<std::vector<size_t>> groups_;
   std::vector<size_t> offset_;
@@ -889,7 +890,6 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
                                                     const std::vector<Method>& candidates,
                                                     const FillOptions& opt, const DonorStats& stats,
                                                     bool pca_blended, const ProgressFn& progress) {
-  std::vector<std::vector<MethodScore>> scores(gaps.size());
   std::vector<int> markers;
   for (const Gap& g : gaps)
     if (markers.empty() || markers.back() != g.marker) markers.push_back(g.marker);
@@ -902,68 +902,125 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
   // Some candidate scores on the whole trial (a light working copy of it:
   // the fills need only the coordinates).
   const bool whole = !thinned || !std::all_of(candidates.begin(), candidates.end(), is_model);
-  Trial w = whole ? coordinates_only(trial) : Trial{};
   std::vector<int> first_missing(trial.num_markers(), -1);
   if (thinned)
     for (size_t d = 0; d < trial.num_markers(); ++d)
       for (int f = 0; f < frames && first_missing[d] < 0; ++f)
         if (trial.missing(f, d)) first_missing[d] = f;
-  // Progress in steps of one marker and candidate.
-  int done = 0;
-  const int total = static_cast<int>(markers.size() * candidates.size());
-  for (int m : markers) {
-    heartbeat();
-    std::vector<size_t> real;  // indices into gaps
-    for (size_t i = 0; i < gaps.size(); ++i)
-      if (gaps[i].marker == m) real.push_back(i);
+  // The markers are validated independently (parallel.h), each on its own
+  // working copies: a thinned copy per marker for the model candidates of a
+  // long trial, and a whole-trial copy per thread for the others, which a
+  // marker leaves as it found it. Where a whole-trial copy per thread would
+  // cost more than FillOptions::thread_copy_bytes, one copy serves every
+  // marker, in order, after the rest.
+  const int threads = usable_threads(opt.threads);
+  const bool copy_per_thread =
+      threads > 1 && trial.xyz.size() * sizeof(double) <= opt.thread_copy_bytes;
+  const int copies = whole ? (copy_per_thread ? threads : 1) : 0;
+  std::vector<Trial> work(copies);
+  std::vector<char> made(copies, 0);
+  // Per marker: its real gaps (indices into gaps), and per candidate their
+  // scores; what the whole-trial pass needs if it comes after.
+  struct PerMarker {
+    std::vector<size_t> real;
+    std::vector<std::vector<MethodScore>> by_candidate;
+    SimPlan plan;
+    std::map<size_t, std::vector<char>> donors;
+    std::map<size_t, double> harder;
     int measured = 0;
-    for (int f = 0; f < frames; ++f) measured += !trial.missing(f, m);
-    SimPlan plan = plan_simulations(trial, m, gaps, real, opt, stats, measured);
+    bool deferred = false;
+    int steps = 0;     // candidates scored
+    std::string what;  // the last one's name
+  };
+  std::vector<PerMarker> per(markers.size());
+  const int num_candidates = static_cast<int>(candidates.size());
+  // Progress in steps of one marker and candidate: reported as they go for
+  // the markers the calling thread validates (slot 0), and for the others'
+  // once they are done. A marker's steps so far are its scored candidates.
+  int done = 0;
+  const int total = static_cast<int>(markers.size()) * num_candidates;
+  std::vector<int> steps_done(markers.size(), 0);
+  auto report_marker = [&](int k) {
+    const PerMarker& pm = per[k];
+    if (pm.steps == steps_done[k]) return;
+    done += pm.steps - steps_done[k];
+    steps_done[k] = pm.steps;
+    if (progress) progress(done, total, trial.markers[markers[k]] + " (" + pm.what + ")");
+  };
+  auto score_into = [&](int k, int slot, size_t c, const std::vector<SimScore>& result) {
+    PerMarker& pm = per[k];
+    for (size_t j = 0; j < pm.real.size(); ++j) {
+      const size_t i = pm.real[j];
+      MethodScore sc = estimate_for(candidates[c], i, gaps[i], result);
+      if (sc.simulated > 0) {
+        sc.harder = pm.harder.at(i);
+        sc.mean_error *= sc.harder, sc.max_error *= sc.harder;
+      }
+      pm.by_candidate[c][j] = sc;
+    }
+    ++pm.steps;
+    pm.what = method_name(candidates[c]);
+    if (slot == 0) report_marker(k);
+  };
+  auto whole_copy = [&](int slot) -> Trial& {
+    if (!made[slot]) work[slot] = coordinates_only(trial), made[slot] = 1;
+    return work[slot];
+  };
+  // Scores the candidates of marker k that run on the whole trial.
+  auto score_whole = [&](int k, int slot) {
+    PerMarker& pm = per[k];
+    MarkerSims sims(trial, whole_copy(slot), markers[k], gaps, pm.real, pm.plan, pm.donors, opt,
+                    stats, pca_blended, pm.measured);
+    for (size_t c = 0; c < candidates.size(); ++c)
+      if (!(thinned && is_model(candidates[c]))) score_into(k, slot, c, sims.score(candidates[c]));
+  };
+  auto validate_marker = [&](int k, int slot) {
+    PerMarker& pm = per[k];
+    const int m = markers[k];
     heartbeat();
-    if (plan.sim.empty()) {
-      for (size_t i : real)
-        for (Method method : candidates) {
-          MethodScore sc;
-          sc.method = method;
+    for (size_t i = 0; i < gaps.size(); ++i)
+      if (gaps[i].marker == m) pm.real.push_back(i);
+    pm.by_candidate.assign(candidates.size(), std::vector<MethodScore>(pm.real.size()));
+    for (int f = 0; f < frames; ++f) pm.measured += !trial.missing(f, m);
+    pm.plan = plan_simulations(trial, m, gaps, pm.real, opt, stats, pm.measured);
+    heartbeat();
+    if (pm.plan.sim.empty()) {
+      for (size_t c = 0; c < candidates.size(); ++c)
+        for (MethodScore& sc : pm.by_candidate[c]) {
+          sc.method = candidates[c];
           sc.note =
               "no room for a simulated gap (the marker is measured for at most 2 frames in a row)";
-          scores[i].push_back(sc);
         }
-      done += static_cast<int>(candidates.size());
-      if (progress) progress(done, total, trial.markers[m]);
-    } else {
-      std::map<size_t, std::vector<char>> donors = real_donors(trial, gaps, real);
-      const std::map<size_t, double> harder =
-          harder_than_simulated(trial, m, gaps, real, plan, donors, stats, opt.trial_starts);
-      heartbeat();
-      Thinned th;
-      std::unique_ptr<MarkerSims> model, sims;  // on the thinned copy, on the whole trial
-      if (thinned) {
-        th = thin(trial, gaps, real, plan, opt, first_missing);
-        heartbeat();
-        model = std::make_unique<MarkerSims>(th.original, th.work, m, th.gaps, th.real, th.plan,
-                                             donors, th.opt, stats, pca_blended, measured);
-      }
-      if (whole)
-        sims = std::make_unique<MarkerSims>(trial, w, m, gaps, real, std::move(plan),
-                                            std::move(donors), opt, stats, pca_blended, measured);
-      for (Method method : candidates) {
-        const std::vector<SimScore> result =
-            model && is_model(method) ? model->score(method) : sims->score(method);
-        for (size_t i : real) {
-          MethodScore sc = estimate_for(method, i, gaps[i], result);
-          if (sc.simulated > 0) {
-            sc.harder = harder.at(i);
-            sc.mean_error *= sc.harder, sc.max_error *= sc.harder;
-          }
-          scores[i].push_back(sc);
-        }
-        // Per marker and candidate: on a long trial one marker's validation
-        // takes seconds, and the progress must not stall that long.
-        if (progress) progress(++done, total, trial.markers[m] + " (" + method_name(method) + ")");
-      }
+      pm.steps = num_candidates, pm.what = method_name(candidates.back());
+      if (slot == 0) report_marker(k);
+      return;
     }
-  }
+    pm.donors = real_donors(trial, gaps, pm.real);
+    pm.harder =
+        harder_than_simulated(trial, m, gaps, pm.real, pm.plan, pm.donors, stats, opt.trial_starts);
+    heartbeat();
+    if (thinned) {
+      Thinned th = thin(trial, gaps, pm.real, pm.plan, opt, first_missing);
+      heartbeat();
+      MarkerSims model(th.original, th.work, m, th.gaps, th.real, th.plan, pm.donors, th.opt,
+                       stats, pca_blended, pm.measured);
+      for (size_t c = 0; c < candidates.size(); ++c)
+        if (is_model(candidates[c])) score_into(k, slot, c, model.score(candidates[c]));
+    }
+    if (!whole) return;
+    if (copies > 1 || threads == 1)
+      score_whole(k, slot);
+    else
+      pm.deferred = true;
+  };
+  parallel_for(static_cast<int>(markers.size()), threads, validate_marker, report_marker);
+  for (size_t k = 0; k < markers.size(); ++k)
+    if (per[k].deferred) score_whole(static_cast<int>(k), 0);
+  std::vector<std::vector<MethodScore>> scores(gaps.size());
+  for (PerMarker& pm : per)
+    for (size_t j = 0; j < pm.real.size(); ++j)
+      for (size_t c = 0; c < candidates.size(); ++c)
+        scores[pm.real[j]].push_back(std::move(pm.by_candidate[c][j]));
   return scores;
 }
 
