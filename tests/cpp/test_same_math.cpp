@@ -113,5 +113,61 @@ TEST(SameMath, SlicedRankUpdateIsEigensOwn) {
     }
 }
 
+TEST(SameMath, StreamedCovarianceIsTheWholeMatrixs) {
+  // streamed_covariance (the PCA's covariance without its n x d matrix) against
+  // what run_job computed on the whole matrix: colwise().mean(), the centring,
+  // squaredNorm() for the SD, the scaling and sliced_rank_update. The same
+  // bits, for shapes around the slice length and the fills' shapes, with
+  // columns of very different scales and offsets (rounding shows).
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0, 1);
+  for (int d : {3, 33, 180})
+    for (int n : {1, 2, 17, 255, 256, 257, 4300, 50001}) {
+      SCOPED_TRACE(std::to_string(d) + " x " + std::to_string(n));
+      Eigen::MatrixXd X(n, d);
+      for (int c = 0; c < d; ++c)
+        for (int r = 0; r < n; ++r)
+          X(r, c) = 1000.0 * (c % 5) + n01(rng) * (1 + c % 7) * 0.37 + 1e-3 * r;
+      auto scale_of = [](const Eigen::VectorXd& sd) {
+        Eigen::VectorXd s(sd.size());
+        for (Eigen::Index c = 0; c < sd.size(); ++c) s[c] = 0.3 / (sd[c] > 0 ? sd[c] : 1.0);
+        return s;
+      };
+      // The whole-matrix way.
+      Eigen::MatrixXd N = X;
+      const Eigen::VectorXd mean = N.colwise().mean();
+      N.rowwise() -= mean.transpose();
+      Eigen::VectorXd sd(d);
+      for (int c = 0; c < d; ++c) sd[c] = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
+      const Eigen::VectorXd scale = scale_of(sd);
+      N = N * scale.asDiagonal();
+      Eigen::MatrixXd whole = Eigen::MatrixXd::Zero(d, d);
+      sliced_rank_update(&whole, N);
+      whole = whole.selfadjointView<Eigen::Lower>();
+      // Streamed.
+      Eigen::VectorXd streamed_mean;
+      Eigen::MatrixXd streamed;
+      int calls = 0;
+      streamed_covariance(
+          n, d,
+          [&](Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count) {
+            ++calls;
+            Z.topRows(count) = X.middleRows(first, count);
+          },
+          scale_of, &streamed_mean, &streamed);
+      ASSERT_EQ(streamed_mean.size(), d);
+      ASSERT_EQ(streamed.rows(), d);
+      EXPECT_EQ(std::memcmp(mean.data(), streamed_mean.data(), d * sizeof(double)), 0);
+      for (int i = 0; i < d; ++i)
+        for (int j = 0; j < d; ++j)
+          ASSERT_EQ(std::memcmp(&whole(i, j), &streamed(i, j), sizeof(double)), 0)
+              << "at " << i << "," << j << ": " << whole(i, j) << " vs " << streamed(i, j);
+      // Never the whole matrix at once on a long one: several slices, three passes.
+      const Eigen::Index slice = rank_slice_rows(d, n);
+      EXPECT_EQ(calls, 3 * ((n + std::min<Eigen::Index>(n, slice) - 1) / std::min<Eigen::Index>(n, slice)));
+      if (n == 50001) EXPECT_GT(calls, 3);
+    }
+}
+
 }  // namespace
 }  // namespace gapless

@@ -318,30 +318,46 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
       progress_part(progress, validation_steps + markers, markers, total);
   const std::vector<std::vector<MethodScore>> scores =
       self_validate(trial, gaps, methods, opt, stats, true, validation_progress);
-  // `trial` stays as read until every gap is decided (the choices are written
-  // at the end), so it is also what every candidate fills from.
+  // `trial` holds only measured samples whenever a candidate fills from it:
+  // the choices are written at the end, every gap decided.
   const Trial& original = trial;
-  // One working copy serves the pca fill, the local fill and then the single
-  // candidates in turn: each writes only gap samples, and each gap's fill is
-  // kept apart before the gaps are cleared for the next.
-  Trial work = coordinates_only(trial);
-  auto keep_and_clear = [&](const std::vector<std::string>& reason) {
+  // Each candidate's fill of every gap, kept apart, and the gaps cleared
+  // again in `into`.
+  auto keep_and_clear = [&](Trial& into, const std::vector<std::string>& reason) {
     std::vector<std::vector<double>> kept(gaps.size());
     for (size_t i = 0; i < gaps.size(); ++i)
-      if (reason[i].empty()) copy_out(work, gaps[i], &kept[i]);
-    for (const Gap& g : gaps) clear_gap(work, g);
+      if (reason[i].empty()) copy_out(into, gaps[i], &kept[i]);
+    for (const Gap& g : gaps) clear_gap(into, g);
     return kept;
   };
   // The PCA fills every gap of a marker at once: run it once, use it per gap.
-  const std::vector<std::string> pca_reason =
-      apply_method(Method::Pca, work, work, gaps, opt, stats, {true, nullptr, &pca_progress});
-  const std::vector<std::vector<double>> pca_xyz = keep_and_clear(pca_reason);
+  // It fills a working copy, since it reads the trial as it writes it.
+  std::vector<std::string> pca_reason;
+  std::vector<std::vector<double>> pca_xyz;
+  {
+    Trial work = coordinates_only(trial);
+    pca_reason =
+        apply_method(Method::Pca, work, work, gaps, opt, stats, {true, nullptr, &pca_progress});
+    pca_xyz = keep_and_clear(work, pca_reason);
+  }
   if (progress) progress(validation_steps + markers, total, "pca fill of the gaps");
-  // So does local (one PCA per marker and segment).
-  const std::vector<std::string> local_reason = apply_method(
-      Method::Local, original, work, gaps, opt, stats, {true, nullptr, &local_progress});
-  const std::vector<std::vector<double>> local_xyz = keep_and_clear(local_reason);
+  // So does local (one PCA per marker and segment), which writes its fills
+  // once every PCA is done: into the trial itself, and out again. On a long
+  // trial the copy's memory goes to local's threads (donor_fill.cpp).
+  // Its gap samples are put back bit for bit (a file's missing cells may
+  // hold NaNs of either sign).
+  std::vector<std::vector<double>> as_read(gaps.size());
+  for (size_t i = 0; i < gaps.size(); ++i) copy_out(trial, gaps[i], &as_read[i]);
+  const std::vector<std::string> local_reason =
+      apply_method(Method::Local, trial, trial, gaps, opt, stats, {true, nullptr, &local_progress});
+  std::vector<std::vector<double>> local_xyz(gaps.size());
+  for (size_t i = 0; i < gaps.size(); ++i) {
+    if (local_reason[i].empty()) copy_out(trial, gaps[i], &local_xyz[i]);
+    copy_in(trial, gaps[i], as_read[i]);
+  }
   if (progress) progress(validation_steps + 2 * markers, total, "local fill of the gaps");
+  // The single candidates' working copy, one gap at a time.
+  Trial work = coordinates_only(trial);
   int chosen_markers = 0;
   auto marker_done = [&](size_t i) {
     if (progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gaps[i].marker))

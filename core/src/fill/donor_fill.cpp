@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "gapless/progress.h"
+#include "parallel.h"
 #include "pca_fill.h"
 
 namespace gapless {
@@ -223,26 +224,40 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
   FillOptions o = opt;
   o.method = Method::Pca;
   o.strategy = Strategy::R2;
+  o.threads = 1;  // a group is one piece
   // Written after every group is done: `dst` may be `t`, and no group may
-  // train on another's fill.
-  std::vector<std::pair<size_t, Vec3>> writes;  // (index into xyz / 3, position)
-  Trial local;
-  local.markers = t.markers;
-  local.units = t.units;
-  local.rate = t.rate;
+  // train on another's fill. Each group writes its own list (its gaps are
+  // its own), so groups run on threads alike (parallel.h), each thread with
+  // its copy of the trial in the segment frame: as many as the larger of
+  // FillOptions::thread_copy_bytes and one more trial's worth of copies
+  // allow (on a long trial two threads, and the peak grows by one copy).
+  std::vector<std::vector<std::pair<size_t, Vec3>>> writes(groups.size());  // (xyz index / 3, position)
+  std::vector<std::pair<const std::vector<int>*, const std::vector<size_t>*>> list;
+  for (const auto& [key, members] : groups) list.push_back({&key, &members});
+  const size_t copy_bytes = std::max<size_t>(1, t.xyz.size() * sizeof(double));
+  const size_t extra = std::max(opt.thread_copy_bytes, copy_bytes);
+  const int threads = std::max(
+      1, std::min({opt.threads, static_cast<int>(list.size()), 1 + static_cast<int>(extra / copy_bytes)}));
+  std::vector<Trial> locals(std::max(1, threads));
+  for (Trial& local : locals) {
+    local.markers = t.markers;
+    local.units = t.units;
+    local.rate = t.rate;
+  }
   // Room for every frame at once: a group with more rows than the last
   // would otherwise reallocate the copy, and the freed smaller block stays
   // in the heap (on a 120 000-frame trial, 290 MB of auto's peak).
-  if (!groups.empty()) {
+  auto reserve = [&](Trial& local) {
+    if (local.xyz.capacity() > 0) return;
     local.frame_numbers.reserve(frames);
     local.times.reserve(frames);
     local.xyz.reserve(static_cast<size_t>(frames) * markers * 3);
-  }
-  int groups_done = 0;
-  for (const auto& [key, members] : groups) {
-    if (progress && groups_done > 0)
-      progress(groups_done, static_cast<int>(groups.size()), t.markers[key[3]] + " (local)");
-    ++groups_done;
+  };
+  auto run_group = [&](int gi, int slot) {
+    const std::vector<int>& key = *list[gi].first;
+    const std::vector<size_t>& members = *list[gi].second;
+    Trial& local = locals[slot];
+    reserve(local);
     heartbeat();
     const int g = key[3];
     // The trial in this segment's frame, over the frames where the segment
@@ -262,8 +277,9 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
       rot.push_back(r);
       origin.push_back(o);
     }
-    // One buffer for every group (a long trial's copy is hundreds of MB:
-    // allocating it per group was a tenth of auto's time in page faults).
+    // One buffer for every group of a thread (a long trial's copy is
+    // hundreds of MB: allocating it per group was a tenth of auto's time in
+    // page faults).
     local.frame_numbers.resize(rows.size());
     local.times.resize(rows.size());
     local.xyz.resize(rows.size() * markers * 3);
@@ -302,13 +318,20 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
       for (int f = gap.start; f <= gap.end; ++f) {
         const int r = row_of[f];
         const Vec3 l(local.at(r, g, 0), local.at(r, g, 1), local.at(r, g, 2));
-        writes.push_back({static_cast<size_t>(f) * markers + g, origin[r] + rot[r] * l});
+        writes[gi].push_back({static_cast<size_t>(f) * markers + g, origin[r] + rot[r] * l});
       }
     }
-  }
+  };
+  int groups_done = 0;
+  parallel_for(static_cast<int>(list.size()), threads, run_group, [&](int gi) {
+    ++groups_done;
+    if (progress && groups_done < static_cast<int>(list.size()))
+      progress(groups_done, static_cast<int>(list.size()), t.markers[(*list[gi].first)[3]] + " (local)");
+  });
   if (progress && !groups.empty()) progress(groups_done, static_cast<int>(groups.size()), "local");
-  for (const auto& [k, p] : writes)
-    for (int a = 0; a < 3; ++a) dst.xyz[k * 3 + a] = p[a];
+  for (const auto& group : writes)
+    for (const auto& [k, p] : group)
+      for (int a = 0; a < 3; ++a) dst.xyz[k * 3 + a] = p[a];
   return out;
 }
 

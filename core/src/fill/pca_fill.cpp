@@ -39,6 +39,10 @@ constexpr double kConstantSd = 1e-9;
 constexpr double kRankTolerance = 1e-10;
 // Frames in which every marker of a reconstruction is measured, at least.
 constexpr int kMinTrainingFrames = 10;
+// A PCA's training matrix up to this size is held whole (one pass over the
+// trial, the fastest); a larger one is streamed (same_math.h), to the same
+// bits.
+constexpr size_t kWholeMatrixBytes = size_t{32} << 20;
 // Memory for the shared per-pattern sums of R2 (beyond it: direct passes).
 constexpr size_t kGramCacheBytes = size_t{256} << 20;
 
@@ -343,22 +347,27 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
   // Blocks of kFillRows rows: the block's frames stay in cache while every
   // column is written (column by column over the whole trial, each column
   // re-read the trial from memory: on a 120 000-frame trial that pass was a
-  // quarter of auto's time). The values are the same.
-  auto fill_columns = [&](MatrixXd& X, const std::vector<int>& frames,
-                          const std::vector<double>& centre) {
+  // quarter of auto's time). The values are the same. Rows [first, last)
+  // of that matrix into X's first rows; `centre` holds every row's.
+  auto fill_rows = [&](MatrixXd& X, const std::vector<int>& frames, const std::vector<double>& centre,
+                       size_t first, size_t last) {
     constexpr size_t kFillRows = 256;
-    for (size_t r0 = 0; r0 < frames.size(); r0 += kFillRows) {
-      if (r0 % (64 * kFillRows) == 0) heartbeat();
-      const size_t r1 = std::min(frames.size(), r0 + kFillRows);
+    for (size_t r0 = first; r0 < last; r0 += kFillRows) {
+      if ((r0 - first) % (64 * kFillRows) == 0) heartbeat();
+      const size_t r1 = std::min(last, r0 + kFillRows);
       for (Index c = 0; c < d; ++c) {
         const int m = job.columns[c / 3], a = static_cast<int>(c % 3);
         double* col = X.col(c).data();
         for (size_t r = r0; r < r1; ++r) {
           const size_t f = static_cast<size_t>(frames[r]);
-          col[r] = xyz[(f * p.markers + m) * 3 + a] - centre[r * 3 + a];
+          col[r - first] = xyz[(f * p.markers + m) * 3 + a] - centre[r * 3 + a];
         }
       }
     }
+  };
+  auto fill_columns = [&](MatrixXd& X, const std::vector<int>& frames,
+                          const std::vector<double>& centre) {
+    fill_rows(X, frames, centre, 0, frames.size());
   };
   VectorXd mean(d), scale(d);  // scale: weight / population SD (constant -> SD 1)
   // A column whose SD is at rounding level next to the others' (a donor
@@ -380,7 +389,7 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
       sd[c] = std::sqrt(std::max(0.0, mo.gram(c, c)) / static_cast<double>(n));
     set_scale(sd);
     cov = scale.asDiagonal() * mo.gram * scale.asDiagonal();
-  } else {
+  } else if (static_cast<size_t>(n) * d * sizeof(double) <= kWholeMatrixBytes) {
     MatrixXd N(n, d);
     fill_columns(N, job.train, centres(job.train));
     mean = N.colwise().mean();
@@ -394,6 +403,24 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
     N = N * scale.asDiagonal();
     cov = MatrixXd::Zero(d, d);
     sliced_rank_update(&cov, N);
+    cov = cov.selfadjointView<Eigen::Lower>();
+  } else {
+    // The same bits without the n x d matrix (same_math.h), in slices that
+    // are read three times: on a 120 000-frame trial the matrix was 170 MB
+    // per PCA, which kept two of local's segment PCAs from running side by
+    // side.
+    const std::vector<double> centre = centres(job.train);
+    streamed_covariance(
+        n, d,
+        [&](MatrixXd& Z, Index first, Index count) {
+          fill_rows(Z, job.train, centre, static_cast<size_t>(first),
+                    static_cast<size_t>(first + count));
+        },
+        [&](const VectorXd& sd) {
+          set_scale(sd);
+          return scale;
+        },
+        &mean, &cov);
     cov = cov.selfadjointView<Eigen::Lower>();
   }
   std::vector<Index> target_cols;

@@ -90,6 +90,63 @@ Eigen::Index slice_rows(Eigen::Index size, Eigen::Index depth) {
 
 }  // namespace
 
+Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth) {
+  return slice_rows(size, depth);
+}
+
+void add_rank_slice(Eigen::MatrixXd* lower, const Eigen::Ref<const Eigen::MatrixXd>& slice) {
+  lower->selfadjointView<Eigen::Lower>().rankUpdate(slice.transpose());
+  heartbeat();
+}
+
+void streamed_covariance(
+    Eigen::Index n, Eigen::Index d,
+    const std::function<void(Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count)>& rows,
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd& sd)>& scale_of,
+    Eigen::VectorXd* mean, Eigen::MatrixXd* cov) {
+  using Eigen::Index;
+  const Index slice_rows = std::max<Index>(1, std::min<Index>(n, rank_slice_rows(d, n)));
+  Eigen::MatrixXd Z(slice_rows, d);
+  Eigen::VectorXd sum(d), squares(d), scale;
+  // Adds each column's values (or squares) in the slice's first k rows to
+  // `acc`, in row order; X's first row starts the sum.
+  auto accumulate = [&](Eigen::VectorXd& acc, Index r0, Index k, bool square) {
+    for (Index c = 0; c < d; ++c) {
+      const double* z = Z.col(c).data();
+      double s = r0 == 0 ? (square ? z[0] * z[0] : z[0]) : acc[c];
+      for (Index r = r0 == 0 ? 1 : 0; r < k; ++r) s += square ? z[r] * z[r] : z[r];
+      acc[c] = s;
+    }
+  };
+  for (int pass = 0; pass < 3; ++pass) {
+    if (pass == 2) *cov = Eigen::MatrixXd::Zero(d, d);
+    for (Index r0 = 0; r0 < n; r0 += slice_rows) {
+      const Index k = std::min(slice_rows, n - r0);
+      rows(Z, r0, k);
+      auto slice = Z.topRows(k);
+      if (pass == 0) {
+        accumulate(sum, r0, k, false);
+        continue;
+      }
+      slice.rowwise() -= mean->transpose();
+      if (pass == 1) {
+        accumulate(squares, r0, k, true);
+        continue;
+      }
+      slice = slice * scale.asDiagonal();
+      add_rank_slice(cov, slice);
+    }
+    if (pass == 0) *mean = sum / static_cast<double>(n);
+    if (pass == 1) {
+      Eigen::VectorXd sd(d);
+      for (Index c = 0; c < d; ++c) sd[c] = std::sqrt(squares[c] / static_cast<double>(n));
+      scale = scale_of(sd);
+    }
+    heartbeat();
+  }
+  *cov = cov->selfadjointView<Eigen::Lower>();
+}
+
 void sliced_rank_update(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z) {
   const Eigen::Index n = Z.rows(), rows = slice_rows(Z.cols(), n);
   for (Eigen::Index r0 = 0; r0 < n; r0 += rows) {

@@ -914,6 +914,8 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
   // cost more than FillOptions::thread_copy_bytes, one copy serves every
   // marker, in order, after the rest.
   const int threads = usable_threads(opt.threads);
+  FillOptions one = opt;  // what a marker's fills run with: it is one piece
+  one.threads = 1;
   const bool copy_per_thread =
       threads > 1 && trial.xyz.size() * sizeof(double) <= opt.thread_copy_bytes;
   const int copies = whole ? (copy_per_thread ? threads : 1) : 0;
@@ -969,7 +971,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
   // Scores the candidates of marker k that run on the whole trial.
   auto score_whole = [&](int k, int slot) {
     PerMarker& pm = per[k];
-    MarkerSims sims(trial, whole_copy(slot), markers[k], gaps, pm.real, pm.plan, pm.donors, opt,
+    MarkerSims sims(trial, whole_copy(slot), markers[k], gaps, pm.real, pm.plan, pm.donors, one,
                     stats, pca_blended, pm.measured);
     for (size_t c = 0; c < candidates.size(); ++c)
       if (!(thinned && is_model(candidates[c]))) score_into(k, slot, c, sims.score(candidates[c]));
@@ -1000,7 +1002,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
         harder_than_simulated(trial, m, gaps, pm.real, pm.plan, pm.donors, stats, opt.trial_starts);
     heartbeat();
     if (thinned) {
-      Thinned th = thin(trial, gaps, pm.real, pm.plan, opt, first_missing);
+      Thinned th = thin(trial, gaps, pm.real, pm.plan, one, first_missing);
       heartbeat();
       MarkerSims model(th.original, th.work, m, th.gaps, th.real, th.plan, pm.donors, th.opt,
                        stats, pca_blended, pm.measured);
