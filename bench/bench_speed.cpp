@@ -13,9 +13,11 @@
 //   gapless_bench_speed make-case3 OUT.csv
 //   gapless_bench_speed ingredients [RUNS]   what each ingredient of the
 //       methods costs, relative to pca (the balance trial)
-//   gapless_bench_speed progress FILE [METHOD]   how often a fill reports its
-//       progress: updates, the longest wait between two (from the start to
-//       the end of the fill), the fill's time
+//   gapless_bench_speed progress FILE [METHOD [THREADS [--trace]]]   how
+//       often a fill reports its progress: updates, the longest wait between
+//       two (from the start to the end of the fill), the fill's time;
+//       THREADS as the CLI's --threads (default 1); --trace prints every
+//       update with its time, to see where the time goes
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -189,7 +191,7 @@ int usage() {
       "usage: gapless_bench_speed [RUNS] [--no-case3]\n"
       "       gapless_bench_speed [--runs N] [--case 1,2,3] [--case3-file F.csv] [--json]\n"
       "       gapless_bench_speed make-case3 OUT.csv\n"
-      "       gapless_bench_speed progress FILE [METHOD]\n"
+      "       gapless_bench_speed progress FILE [METHOD [THREADS [--trace]]]\n"
       "       gapless_bench_speed ingredients [RUNS]\n");
   return 2;
 }
@@ -249,7 +251,7 @@ int ingredients_report(int runs) {
 }
 
 // The progress a page or a batch shows: how long it can stall.
-int progress_report(const char* path, const char* method) {
+int progress_report(const char* path, const char* method, int threads, bool trace) {
   const std::optional<std::string> bytes = bench::read_file(path);
   if (!bytes) return usage();
   Result<Trial> t = read_trial(*bytes);
@@ -259,6 +261,7 @@ int progress_report(const char* path, const char* method) {
   }
   FillOptions o;
   if (method && !parse_method(method, &o.method)) return usage();
+  o.threads = threads;
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   Clock::time_point last = start;
@@ -267,6 +270,9 @@ int progress_report(const char* path, const char* method) {
   Result<FillReport> r = fill(*t, o, [&](int done, int total, const std::string& what) {
     const Clock::time_point now = Clock::now();
     waits.push_back({std::chrono::duration<double>(now - last).count(), what});
+    if (trace)
+      std::printf("  %8.3f s  %d of %d  %s\n", std::chrono::duration<double>(now - start).count(),
+                  done, total, what.c_str());
     last = now;
     ++updates;
     final_done = done, final_total = total;
@@ -296,7 +302,9 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "ingredients")
     return ingredients_report(argc > 2 ? std::max(1, std::atoi(argv[2])) : 21);
   if (argc > 2 && std::string(argv[1]) == "progress")
-    return progress_report(argv[2], argc > 3 ? argv[3] : nullptr);
+    return progress_report(argv[2], argc > 3 ? argv[3] : nullptr,
+                           argc > 4 ? std::max(1, std::atoi(argv[4])) : 1,
+                           argc > 5 && std::string(argv[5]) == "--trace");
   if (argc > 2 && std::string(argv[1]) == "make-case3") {
     const Trial t = case3();
     std::FILE* out = std::fopen(argv[2], "wb");

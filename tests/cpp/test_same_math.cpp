@@ -114,7 +114,8 @@ TEST(SameMath, SlicedRankUpdateIsEigensOwn) {
 }
 
 TEST(SameMath, StreamedCovarianceIsTheWholeMatrixs) {
-  // streamed_covariance (the PCA's covariance without its n x d matrix) against
+  // streamed_moments and streamed_gram (the PCA's covariance without its n x d
+  // matrix) against
   // what run_job computed on the whole matrix: colwise().mean(), the centring,
   // squaredNorm() for the SD, the scaling and sliced_rank_update. The same
   // bits, for shapes around the slice length and the fills' shapes, with
@@ -145,16 +146,16 @@ TEST(SameMath, StreamedCovarianceIsTheWholeMatrixs) {
       sliced_rank_update(&whole, N);
       whole = whole.selfadjointView<Eigen::Lower>();
       // Streamed.
-      Eigen::VectorXd streamed_mean;
+      Eigen::VectorXd streamed_mean, streamed_sd;
       Eigen::MatrixXd streamed;
       int calls = 0;
-      streamed_covariance(
-          n, d,
-          [&](Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count) {
-            ++calls;
-            Z.topRows(count) = X.middleRows(first, count);
-          },
-          scale_of, &streamed_mean, &streamed);
+      const RowsFn rows = [&](Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count) {
+        ++calls;
+        Z.topRows(count) = X.middleRows(first, count);
+      };
+      streamed_moments(n, d, rows, &streamed_mean, &streamed_sd);
+      EXPECT_EQ(std::memcmp(sd.data(), streamed_sd.data(), d * sizeof(double)), 0);
+      streamed_gram(n, d, rows, streamed_mean, scale_of(streamed_sd), &streamed);
       ASSERT_EQ(streamed_mean.size(), d);
       ASSERT_EQ(streamed.rows(), d);
       EXPECT_EQ(std::memcmp(mean.data(), streamed_mean.data(), d * sizeof(double)), 0);

@@ -39,9 +39,9 @@ constexpr double kConstantSd = 1e-9;
 constexpr double kRankTolerance = 1e-10;
 // Frames in which every marker of a reconstruction is measured, at least.
 constexpr int kMinTrainingFrames = 10;
-// A PCA's training matrix up to this size is held whole (one pass over the
-// trial, the fastest); a larger one is streamed (same_math.h), to the same
-// bits.
+// A PCA's training matrix up to this size is gathered from the trial in one
+// pass and held whole (the fastest); a larger one is gathered slice by
+// slice, each time it is read (same_math.h). The same bits either way.
 constexpr size_t kWholeMatrixBytes = size_t{32} << 20;
 // Memory for the shared per-pattern sums of R2 (beyond it: direct passes).
 constexpr size_t kGramCacheBytes = size_t{256} << 20;
@@ -212,7 +212,7 @@ Index longest_run(const std::vector<int>& frames) {
 // squares: error = (I - H_bb)^-1 times the full fit's residuals, H the hat
 // matrix; the intercept's share of H is 1/n since the columns are centred);
 // a longer one by its own eigendecomposition of the other frames' sums.
-MatrixXd ridge_map(const MatrixXd& gram, Index n, const MatrixXd& blocks, Index block,
+GAPLESS_MINSIZE MatrixXd ridge_map(const MatrixXd& gram, Index n, const MatrixXd& blocks, Index block,
                    const std::vector<Index>& target_cols, const VectorXd& scale) {
   const Index d = gram.rows(), g = static_cast<Index>(target_cols.size());
   std::vector<char> is_target(d, 0);
@@ -389,39 +389,27 @@ std::string run_job(Trial& t, const Prepared& p, const Job& job, const FillOptio
       sd[c] = std::sqrt(std::max(0.0, mo.gram(c, c)) / static_cast<double>(n));
     set_scale(sd);
     cov = scale.asDiagonal() * mo.gram * scale.asDiagonal();
-  } else if (static_cast<size_t>(n) * d * sizeof(double) <= kWholeMatrixBytes) {
-    MatrixXd N(n, d);
-    fill_columns(N, job.train, centres(job.train));
-    mean = N.colwise().mean();
-    heartbeat();
-    N.rowwise() -= mean.transpose();
-    VectorXd sd(d);
-    for (Index c = 0; c < d; ++c)
-      sd[c] = std::sqrt(N.col(c).squaredNorm() / static_cast<double>(n));
-    set_scale(sd);
-    heartbeat();
-    N = N * scale.asDiagonal();
-    cov = MatrixXd::Zero(d, d);
-    sliced_rank_update(&cov, N);
-    cov = cov.selfadjointView<Eigen::Lower>();
   } else {
-    // The same bits without the n x d matrix (same_math.h), in slices that
-    // are read three times: on a 120 000-frame trial the matrix was 170 MB
-    // per PCA, which kept two of local's segment PCAs from running side by
-    // side.
+    // The training rows, centred and scaled, slice by slice (same_math.h):
+    // on a 120 000-frame trial the whole matrix was 170 MB per PCA, which
+    // kept two of local's segment PCAs from running side by side.
     const std::vector<double> centre = centres(job.train);
-    streamed_covariance(
-        n, d,
-        [&](MatrixXd& Z, Index first, Index count) {
-          fill_rows(Z, job.train, centre, static_cast<size_t>(first),
-                    static_cast<size_t>(first + count));
-        },
-        [&](const VectorXd& sd) {
-          set_scale(sd);
-          return scale;
-        },
-        &mean, &cov);
-    cov = cov.selfadjointView<Eigen::Lower>();
+    MatrixXd X;
+    if (static_cast<size_t>(n) * d * sizeof(double) <= kWholeMatrixBytes) {
+      X.resize(n, d);
+      fill_columns(X, job.train, centre);
+    }
+    const RowsFn rows = [&](MatrixXd& Z, Index first, Index count) {
+      if (X.size() > 0)
+        Z.topRows(count) = X.middleRows(first, count);
+      else
+        fill_rows(Z, job.train, centre, static_cast<size_t>(first),
+                  static_cast<size_t>(first + count));
+    };
+    VectorXd sd;
+    streamed_moments(n, d, rows, &mean, &sd);
+    set_scale(sd);
+    streamed_gram(n, d, rows, mean, scale, &cov);
   }
   std::vector<Index> target_cols;
   for (int c = 0; c < cm; ++c)

@@ -94,66 +94,89 @@ Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth) {
   return slice_rows(size, depth);
 }
 
-void add_rank_slice(Eigen::MatrixXd* lower, const Eigen::Ref<const Eigen::MatrixXd>& slice) {
-  lower->selfadjointView<Eigen::Lower>().rankUpdate(slice.transpose());
+namespace {
+
+// lower += Z'Z over Z's first `rows` rows: one slice of sliced_rank_update,
+// on the same expression (one instantiation of Eigen's product).
+void add_rank_slice(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z, Eigen::Index first,
+                    Eigen::Index rows) {
+  lower->selfadjointView<Eigen::Lower>().rankUpdate(Z.middleRows(first, rows).transpose());
   heartbeat();
 }
 
-void streamed_covariance(
-    Eigen::Index n, Eigen::Index d,
-    const std::function<void(Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count)>& rows,
-    const std::function<Eigen::VectorXd(const Eigen::VectorXd& sd)>& scale_of,
-    Eigen::VectorXd* mean, Eigen::MatrixXd* cov) {
-  using Eigen::Index;
-  const Index slice_rows = std::max<Index>(1, std::min<Index>(n, rank_slice_rows(d, n)));
-  Eigen::MatrixXd Z(slice_rows, d);
-  Eigen::VectorXd sum(d), squares(d), scale;
-  // Adds each column's values (or squares) in the slice's first k rows to
-  // `acc`, in row order; X's first row starts the sum.
-  auto accumulate = [&](Eigen::VectorXd& acc, Index r0, Index k, bool square) {
-    for (Index c = 0; c < d; ++c) {
-      const double* z = Z.col(c).data();
-      double s = r0 == 0 ? (square ? z[0] * z[0] : z[0]) : acc[c];
-      for (Index r = r0 == 0 ? 1 : 0; r < k; ++r) s += square ? z[r] * z[r] : z[r];
-      acc[c] = s;
-    }
-  };
-  for (int pass = 0; pass < 3; ++pass) {
-    if (pass == 2) *cov = Eigen::MatrixXd::Zero(d, d);
-    for (Index r0 = 0; r0 < n; r0 += slice_rows) {
-      const Index k = std::min(slice_rows, n - r0);
-      rows(Z, r0, k);
-      auto slice = Z.topRows(k);
-      if (pass == 0) {
-        accumulate(sum, r0, k, false);
-        continue;
-      }
-      slice.rowwise() -= mean->transpose();
-      if (pass == 1) {
-        accumulate(squares, r0, k, true);
-        continue;
-      }
-      slice = slice * scale.asDiagonal();
-      add_rank_slice(cov, slice);
-    }
-    if (pass == 0) *mean = sum / static_cast<double>(n);
-    if (pass == 1) {
-      Eigen::VectorXd sd(d);
-      for (Index c = 0; c < d; ++c) sd[c] = std::sqrt(squares[c] / static_cast<double>(n));
-      scale = scale_of(sd);
-    }
-    heartbeat();
+}  // namespace
+
+namespace {
+
+// Runs `each(Z, first row, rows)` over X's slices, Z holding the slice.
+template <class Each>
+void over_slices(Eigen::Index n, Eigen::Index d, const RowsFn& rows, const Each& each) {
+  const Eigen::Index slice = std::max<Eigen::Index>(1, std::min(n, rank_slice_rows(d, n)));
+  Eigen::MatrixXd Z(slice, d);
+  for (Eigen::Index r0 = 0; r0 < n; r0 += slice) {
+    const Eigen::Index k = std::min(slice, n - r0);
+    rows(Z, r0, k);
+    each(Z, r0, k);
   }
+  heartbeat();
+}
+
+}  // namespace
+
+GAPLESS_MINSIZE void streamed_moments(Eigen::Index n, Eigen::Index d, const RowsFn& rows,
+                                      Eigen::VectorXd* mean, Eigen::VectorXd* sd) {
+  using Eigen::Index;
+  // Per column, its values (then their squares about the mean) added in row
+  // order, X's first row starting the sum; plain loops, the same operations
+  // as Eigen's scalar paths.
+  Eigen::VectorXd acc(d);
+  for (int pass = 0; pass < 2; ++pass) {
+    over_slices(n, d, rows, [&](Eigen::MatrixXd& Z, Index r0, Index k) {
+      for (Index c = 0; c < d; ++c) {
+        const double* z = Z.col(c).data();
+        const double m = pass == 0 ? 0.0 : (*mean)[c];
+        Index r = 0;
+        double s;
+        if (r0 == 0) {
+          const double v = z[0] - m;
+          s = pass == 0 ? z[0] : v * v;
+          r = 1;
+        } else {
+          s = acc[c];
+        }
+        if (pass == 0)
+          for (; r < k; ++r) s += z[r];
+        else
+          for (; r < k; ++r) {
+            const double v = z[r] - m;
+            s += v * v;
+          }
+        acc[c] = s;
+      }
+    });
+    if (pass == 0) *mean = acc / static_cast<double>(n);
+  }
+  sd->resize(d);
+  for (Index c = 0; c < d; ++c) (*sd)[c] = std::sqrt(acc[c] / static_cast<double>(n));
+}
+
+GAPLESS_MINSIZE void streamed_gram(Eigen::Index n, Eigen::Index d, const RowsFn& rows,
+                                   const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
+                                   Eigen::MatrixXd* cov) {
+  *cov = Eigen::MatrixXd::Zero(d, d);
+  over_slices(n, d, rows, [&](Eigen::MatrixXd& Z, Eigen::Index, Eigen::Index k) {
+    for (Eigen::Index c = 0; c < d; ++c) {
+      double* z = Z.col(c).data();
+      for (Eigen::Index r = 0; r < k; ++r) z[r] = (z[r] - mean[c]) * scale[c];
+    }
+    add_rank_slice(cov, Z, 0, k);
+  });
   *cov = cov->selfadjointView<Eigen::Lower>();
 }
 
 void sliced_rank_update(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z) {
   const Eigen::Index n = Z.rows(), rows = slice_rows(Z.cols(), n);
-  for (Eigen::Index r0 = 0; r0 < n; r0 += rows) {
-    lower->selfadjointView<Eigen::Lower>().rankUpdate(
-        Z.middleRows(r0, std::min(rows, n - r0)).transpose());
-    heartbeat();
-  }
+  for (Eigen::Index r0 = 0; r0 < n; r0 += rows) add_rank_slice(lower, Z, r0, std::min(rows, n - r0));
 }
 
 namespace {

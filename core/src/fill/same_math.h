@@ -12,6 +12,16 @@
 #include <Eigen/Dense>
 #include <functional>
 
+// A function optimised for size in the wasm build (its budget), and kept
+// out of line so that the size attribute holds: for code whose time goes to
+// the Eigen products it calls (compiled as everywhere else) or to memory.
+// GCC (the native build) has no such attribute and needs none.
+#if defined(__clang__)
+#define GAPLESS_MINSIZE __attribute__((minsize, noinline))
+#else
+#define GAPLESS_MINSIZE
+#endif
+
 namespace gapless {
 
 double same_exp(double x);
@@ -34,27 +44,23 @@ void same_eigen_blocking();
 // checks it on this Eigen).
 void sliced_rank_update(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z);
 
-// The same update for a caller that never holds all of Z (on a long trial,
-// hundreds of MB per PCA): Z's rows in slices of rank_slice_rows(Z's
-// columns, Z's rows) each, the last one shorter, added in order with
-// add_rank_slice, give sliced_rank_update's bits
-// (SameMath.StreamedRankUpdateIsTheSliced).
+// The rows of each of sliced_rank_update's slices of a depth x size Z.
 Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth);
-void add_rank_slice(Eigen::MatrixXd* lower, const Eigen::Ref<const Eigen::MatrixXd>& slice);
 
-// The column means of an n x d matrix X, and the covariance sums
-// (Z'Z, Z = (X - mean) * diag(scale), whole, both triangles) with
-// scale = scale_of(population SD per column), without X at once:
-// rows(Z, first, count) writes X's rows [first, first + count) into Z's
-// first rows, in slices of rank_slice_rows, three passes (the column sums,
-// the sums of squares about the mean, the update). Each column is summed in
-// row order from its first value, as Eigen's scalar reductions
-// (colwise().mean(), squaredNorm()) sum a whole matrix, so the bits are
-// those of computing it all on X (SameMath.StreamedCovarianceIsTheWholeMatrixs).
-void streamed_covariance(
-    Eigen::Index n, Eigen::Index d,
-    const std::function<void(Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count)>& rows,
-    const std::function<Eigen::VectorXd(const Eigen::VectorXd& sd)>& scale_of,
-    Eigen::VectorXd* mean, Eigen::MatrixXd* cov);
+// The column means and population SDs of an n x d matrix X, and then the
+// covariance sums (Z'Z, Z = (X - mean) * diag(scale), whole, both
+// triangles), without X at once: rows(Z, first, count) writes X's rows
+// [first, first + count) into Z's first rows, in slices of rank_slice_rows
+// (two passes for the moments, the column sums and the sums of squares about
+// the mean; one for the sums). Each column is summed in row order from its
+// first value, as Eigen's scalar reductions (colwise().mean(),
+// squaredNorm()) sum a whole matrix, so the bits are those of computing it
+// all on X (SameMath.StreamedCovarianceIsTheWholeMatrixs).
+using RowsFn = std::function<void(Eigen::MatrixXd& Z, Eigen::Index first, Eigen::Index count)>;
+void streamed_moments(Eigen::Index n, Eigen::Index d, const RowsFn& rows, Eigen::VectorXd* mean,
+                      Eigen::VectorXd* sd);
+void streamed_gram(Eigen::Index n, Eigen::Index d, const RowsFn& rows,
+                   const Eigen::VectorXd& mean, const Eigen::VectorXd& scale,
+                   Eigen::MatrixXd* cov);
 
 }  // namespace gapless
