@@ -148,5 +148,21 @@ TEST(ParallelFor, AnExceptionInAPieceReachesTheCaller) {
                std::runtime_error);
 }
 
+TEST(ParallelFor, AnExceptionInTheProgressReachesTheCallerAfterEveryThreadStopped) {
+  std::atomic<int> running{0};
+  EXPECT_THROW(parallel_for(
+                   40, 4,
+                   [&](int, int) {
+                     ++running;
+                     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+                     --running;
+                   },
+                   [&](int i) {
+                     if (i >= 0) throw std::runtime_error("progress");
+                   }),
+               std::runtime_error);
+  EXPECT_EQ(running, 0);  // every piece that started has ended
+}
+
 }  // namespace
 }  // namespace gapless

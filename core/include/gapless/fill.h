@@ -89,9 +89,10 @@ struct FillOptions {
   // number, and the same as the page's, which runs on one; so it is no fill
   // option (not in the report, nor in a batch's stamps). Native builds only.
   int threads = 1;
-  // Bytes a thread may take for a working copy of the whole trial of its own
-  // (a marker's validation on the whole trial); beyond that one copy serves
-  // the markers in turn.
+  // Bytes the threads beyond the first may take together for copies of the
+  // trial of their own (validation's whole-trial working copies; local's
+  // segment-frame copies, which may always take one more trial's worth).
+  // Beyond that, fewer threads, or one copy serving the markers in turn.
   size_t thread_copy_bytes = size_t{64} << 20;
   // auto writes no fill whose expected mean error is above this (mm, in any
   // file units); such a gap stays a gap, its best fill held in the report.

@@ -142,14 +142,12 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker : a.gap.start < b.gap.start;
     });
   } else if (method == Method::Local || method == Method::Blend) {
-    // Local writes its fills after every segment PCA is done, so it reads
-    // and writes the trial itself; blend's pca fills the copy it reads.
-    const Trial original = method == Method::Blend ? coordinates_only(trial) : Trial{};
+    // Both write their fills once every PCA is done (blend's pca fills a
+    // working copy of its own), so they read and write the trial itself.
     const ProgressFn* as_it_goes =
         method == Method::Local && fill_progress ? &fill_progress : nullptr;
     const std::vector<std::string> reasons =
-        apply_method(method, method == Method::Blend ? original : trial, trial, gaps, options,
-                     stats, {false, nullptr, as_it_goes});
+        apply_method(method, trial, trial, gaps, options, stats, {false, nullptr, as_it_goes});
     for (size_t i = 0; i < gaps.size(); ++i)
       report.gaps.push_back(result_for(gaps[i], method, reasons[i]));
     if (fill_progress) fill_progress(markers, markers, "all gapped markers");

@@ -690,7 +690,9 @@ class MarkerSims {
   // the model fills fill too) and the group's frames of every marker.
   void restore(const std::vector<size_t>& group) {
     const int num_markers = static_cast<int>(trial_.num_markers());
-    for (size_t i : real_) set_missing(gaps_[i]);
+    for (size_t i : real_)  // as read, bit for bit (a copy serves markers in any order)
+      for (int f = gaps_[i].start; f <= gaps_[i].end; ++f)
+        for (int a = 0; a < 3; ++a) w_.at(f, m_, a) = trial_.at(f, m_, a);
     for (size_t k : group)
       for (int f = sim_[k].start; f <= sim_[k].end; ++f)
         for (int d = 0; d < num_markers; ++d)
@@ -910,14 +912,15 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
   // The markers are validated independently (parallel.h), each on its own
   // working copies: a thinned copy per marker for the model candidates of a
   // long trial, and a whole-trial copy per thread for the others, which a
-  // marker leaves as it found it. Where a whole-trial copy per thread would
-  // cost more than FillOptions::thread_copy_bytes, one copy serves every
-  // marker, in order, after the rest.
+  // marker leaves as it found it. Where the other threads' copies would
+  // cost more than FillOptions::thread_copy_bytes together, one copy serves
+  // every marker, in order, after the rest.
   const int threads = usable_threads(opt.threads);
   FillOptions one = opt;  // what a marker's fills run with: it is one piece
   one.threads = 1;
   const bool copy_per_thread =
-      threads > 1 && trial.xyz.size() * sizeof(double) <= opt.thread_copy_bytes;
+      threads > 1 &&
+      static_cast<size_t>(threads - 1) * trial.xyz.size() * sizeof(double) <= opt.thread_copy_bytes;
   const int copies = whole ? (copy_per_thread ? threads : 1) : 0;
   std::vector<Trial> work(copies);
   std::vector<char> made(copies, 0);
