@@ -238,7 +238,7 @@ std::vector<std::string> fill_local(const Trial& t, Trial& dst, const std::vecto
   const size_t extra = std::max(opt.thread_copy_bytes, copy_bytes);
   const int threads = std::max(
       1, std::min({opt.threads, static_cast<int>(list.size()), 1 + static_cast<int>(extra / copy_bytes)}));
-  std::vector<Trial> locals(std::max(1, threads));
+  std::vector<Trial> locals(threads);
   for (Trial& local : locals) {
     local.markers = t.markers;
     local.units = t.units;

@@ -20,6 +20,10 @@ namespace gapless {
 // An exception thrown by a piece is rethrown here once every thread stopped.
 // A template, so that the wasm build, which runs the pieces in a plain loop,
 // carries no function wrappers (its size budget).
+template <class Task, class Done>
+void parallel_for(int n, int threads, const Task& task, const Done& done);
+
+// parallel_for on threads (native builds).
 void parallel_for_threads(int n, int threads, const std::function<void(int i, int slot)>& task,
                           const std::function<void(int i)>& done);
 

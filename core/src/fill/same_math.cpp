@@ -75,23 +75,15 @@ void same_eigen_blocking() {
   (void)set;
 }
 
-namespace {
-
 // The rows of one k-slice of Eigen's rank update of a depth x size matrix:
 // the blocking its triangular product (general_matrix_matrix_triangular_
 // product, which rankUpdate runs) computes for itself.
-Eigen::Index slice_rows(Eigen::Index size, Eigen::Index depth) {
+Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth) {
   same_eigen_blocking();
   Eigen::internal::gemm_blocking_space<Eigen::ColMajor, double, double, Eigen::Dynamic,
                                        Eigen::Dynamic, Eigen::Dynamic>
       blocking(size, size, depth, 1, false);
   return std::max<Eigen::Index>(1, blocking.kc());
-}
-
-}  // namespace
-
-Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth) {
-  return slice_rows(size, depth);
 }
 
 namespace {
@@ -103,10 +95,6 @@ void add_rank_slice(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z, Eigen::Ind
   lower->selfadjointView<Eigen::Lower>().rankUpdate(Z.middleRows(first, rows).transpose());
   heartbeat();
 }
-
-}  // namespace
-
-namespace {
 
 // Runs `each(Z, first row, rows)` over X's slices, Z holding the slice.
 template <class Each>
@@ -175,7 +163,7 @@ GAPLESS_MINSIZE void streamed_gram(Eigen::Index n, Eigen::Index d, const RowsFn&
 }
 
 void sliced_rank_update(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z) {
-  const Eigen::Index n = Z.rows(), rows = slice_rows(Z.cols(), n);
+  const Eigen::Index n = Z.rows(), rows = rank_slice_rows(Z.cols(), n);
   for (Eigen::Index r0 = 0; r0 < n; r0 += rows) add_rank_slice(lower, Z, r0, std::min(rows, n - r0));
 }
 

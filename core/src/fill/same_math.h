@@ -44,7 +44,8 @@ void same_eigen_blocking();
 // checks it on this Eigen).
 void sliced_rank_update(Eigen::MatrixXd* lower, const Eigen::MatrixXd& Z);
 
-// The rows of each of sliced_rank_update's slices of a depth x size Z.
+// The rows of each of sliced_rank_update's slices of a depth x size Z: the
+// k-slices of Eigen's own update.
 Eigen::Index rank_slice_rows(Eigen::Index size, Eigen::Index depth);
 
 // The column means and population SDs of an n x d matrix X, and then the

@@ -922,8 +922,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
       threads > 1 &&
       static_cast<size_t>(threads - 1) * trial.xyz.size() * sizeof(double) <= opt.thread_copy_bytes;
   const int copies = whole ? (copy_per_thread ? threads : 1) : 0;
-  std::vector<Trial> work(copies);
-  std::vector<char> made(copies, 0);
+  std::vector<Trial> work(copies);  // each made when its thread first needs it
   // Per marker: its real gaps (indices into gaps), and per candidate their
   // scores; what the whole-trial pass needs if it comes after.
   struct PerMarker {
@@ -968,7 +967,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
     if (slot == 0) report_marker(k);
   };
   auto whole_copy = [&](int slot) -> Trial& {
-    if (!made[slot]) work[slot] = coordinates_only(trial), made[slot] = 1;
+    if (work[slot].xyz.empty()) work[slot] = coordinates_only(trial);
     return work[slot];
   };
   // Scores the candidates of marker k that run on the whole trial.
