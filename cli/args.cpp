@@ -26,7 +26,8 @@ std::string usage() {
          "    validation; only FILE's frames are written)\n"
          "  gapless evaluate FILE --marker NAME --keep-frames N [fill options] [--json]\n"
          "  fill and evaluate: --threads N        threads per file (default: the cores, at most\n"
-         "                                       8, shared among --jobs); the result is the same\n"
+         "                                       8, shared among the files --jobs fills at\n"
+         "                                       once); the result is the same\n"
          "                                       for any N\n"
          "  gapless --version\n"
          "every command:\n"
@@ -89,6 +90,10 @@ int threads(const Args& a, int jobs) {
     if (n < 1) throw UsageError{"--threads expects a whole number >= 1"};
     return n;
   }
+  return default_threads(jobs);
+}
+
+int default_threads(int jobs) {
   constexpr int kMostByDefault = 8;
   const int cores = static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min(kMostByDefault, cores) / std::max(1, jobs));

@@ -41,6 +41,8 @@ gapless::FillOptions fill_options(const Args& args);
 // Threads per file: --threads N, else the machine's cores (at most 8) shared
 // among `jobs` files filled at a time.
 int threads(const Args& args, int jobs);
+// The cores (at most 8) shared among `jobs` files filled at once.
+int default_threads(int jobs);
 
 // A whole number from a flag's text. Throws UsageError.
 int whole_number(const std::string& flag, const std::string& text);

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "args.h"
 #include "files.h"
 #include "fill_file.h"
 #include "gapless/options.h"
@@ -106,8 +107,9 @@ bool up_to_date(const Job& j, const std::string& out, const std::string& report,
 
 }  // namespace
 
-int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
+int run_batch(const std::vector<std::string>& inputs, const FillOptions& given,
               const ReadOptions& read, const BatchOptions& b) {
+  FillOptions opt = given;
   std::vector<Job> jobs;
   for (const std::string& in : inputs) {
     if (is_dir(in)) {
@@ -139,6 +141,8 @@ int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
     if (!d.empty() && !make_dirs(d, &error)) return fail(kBadInput, error);
   }
 
+  const int n = std::max(1, std::min<int>(b.jobs, static_cast<int>(jobs.size())));
+  opt.threads = b.threads > 0 ? b.threads : default_threads(n);
   const std::string stamp = stamp_text(opt, read, b.train_paths);
   std::vector<int> codes(jobs.size(), kOk);
   std::vector<std::string> lines(jobs.size());
@@ -178,7 +182,6 @@ int run_batch(const std::vector<std::string>& inputs, const FillOptions& opt,
       std::fflush(stdout);
     }
   };
-  const int n = std::max(1, std::min<int>(b.jobs, static_cast<int>(jobs.size())));
   std::vector<std::thread> pool;
   for (int k = 1; k < n; ++k) pool.emplace_back(work);
   work();

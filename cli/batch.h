@@ -20,6 +20,9 @@ namespace gapless::cli {
 struct BatchOptions {
   std::string out_dir, report_dir;  // report_dir "" = no reports
   int jobs = 1;
+  // --threads as given; 0: the default for the jobs that run at once (fewer
+  // than --jobs when there are fewer files).
+  int threads = 0;
   bool force = false;
   // --train: the trials every file trains on (null: none), and their paths
   // (in the outputs' stamps; never overwritten).

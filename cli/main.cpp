@@ -134,6 +134,7 @@ int cmd_fill(int argc, char** argv) {
   if (b.report_dir.size() > 1 && b.report_dir.back() == '/') b.report_dir.pop_back();
   b.force = a.has("--force");
   b.jobs = jobs;
+  b.threads = a.has("--threads") ? opt.threads : 0;
   for (const std::string& d : {b.out_dir, b.report_dir})
     if (!d.empty() && exists(d) && !is_dir(d))
       return cli::fail(kUsage, d + ": with several inputs or a folder, -o and --report name folders");
