@@ -33,9 +33,24 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(clock::now().time_since_epoch()).count();
 }
 
-val parse_impl(const std::string& bytes) {
+// How files are read ({zerosMissing: true}: the CLI's --zeros-missing);
+// absent or any other value: the defaults.
+gapless::ReadOptions read_options_of(const val& read) {
+  gapless::ReadOptions o;
+  if (read.isUndefined() || read.isNull() || read.typeOf().as<std::string>() != "object") return o;
+  o.zeros_missing = read["zerosMissing"].isTrue();
+  return o;
+}
+
+// A fill's context may say how its training trials are read ({read: {...}}).
+gapless::ReadOptions context_read(const val& context) {
+  if (context.isUndefined() || context.isNull()) return {};
+  return read_options_of(context["read"]);
+}
+
+val parse_impl(const std::string& bytes, const val& read) {
   const double t0 = now_ms();
-  auto trial = gapless::read_trial(bytes);
+  auto trial = gapless::read_trial(bytes, read_options_of(read));
   if (!trial) return error_value(trial.error());
   val out = trial_value(*trial);
   out.set("parseMs", now_ms() - t0);
@@ -76,7 +91,7 @@ val fill_and_write(Trial& trial, const val& options, const val& progress, double
     training.reserve(n);
     for (int i = 0; i < n; ++i) {
       const std::string name = list[i]["name"].isString() ? list[i]["name"].as<std::string>() : "";
-      auto t = gapless::read_trial(list[i]["bytes"].as<std::string>());
+      auto t = gapless::read_trial(list[i]["bytes"].as<std::string>(), context_read(context));
       if (!t) return error_value("training trial " + name + ": " + t.error());
       training.push_back(std::move(*t));
       train_on.push_back({name, nullptr});
@@ -126,7 +141,7 @@ val fill_and_write(Trial& trial, const val& options, const val& progress, double
 val fill_impl(const std::string& bytes, const val& options, const val& progress,
               const val& context) {
   const double t0 = now_ms();
-  auto trial = gapless::read_trial(bytes);
+  auto trial = gapless::read_trial(bytes, context_read(context));
   if (!trial) return error_value(trial.error());
   return fill_and_write(*trial, options, progress, now_ms() - t0, context);
 }
@@ -149,10 +164,10 @@ std::map<int, LastFill>& last_fills() {
   return fills;
 }
 
-val open_impl(const std::string& bytes) {
+val open_impl(const std::string& bytes, const val& read) {
   static int next_handle = 1;
   const double t0 = now_ms();
-  auto trial = gapless::read_trial(bytes);
+  auto trial = gapless::read_trial(bytes, read_options_of(read));
   if (!trial) return error_value(trial.error());
   const int handle = next_handle++;
   Trial& kept = opened_trials()[handle] = std::move(*trial);
@@ -222,8 +237,8 @@ val guarded(F&& body) {
   }
 }
 
-val parse(const std::string& bytes) {
-  return guarded([&] { return parse_impl(bytes); });
+val parse(const std::string& bytes, const val& read) {
+  return guarded([&] { return parse_impl(bytes, read); });
 }
 
 // `context` is optional in JS (embind passes undefined for a missing
@@ -233,8 +248,8 @@ val fill_file(const std::string& bytes, const val& options, const val& progress,
   return guarded([&] { return fill_impl(bytes, options, progress, context); });
 }
 
-val open_trial(const std::string& bytes) {
-  return guarded([&] { return open_impl(bytes); });
+val open_trial(const std::string& bytes, const val& read) {
+  return guarded([&] { return open_impl(bytes, read); });
 }
 
 val fill_opened(int handle, const val& options, const val& progress, const val& context) {

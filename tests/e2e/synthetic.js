@@ -170,3 +170,35 @@ export function metresTrc({ markers = 8, frames = 400, firstFrame = 1001, gaps =
   }
   return lines.join('\n') + '\n';
 }
+
+// A TRC (mm) whose exporter wrote lost markers as 0, 0, 0: 6 markers moving
+// together, 200 frames at 100 Hz; `zeros`: [[marker, start (0-based),
+// length], ...] written as 0.000 0.000 0.000. Read as positions by default;
+// as gaps with the CLI's --zeros-missing (the page's "0, 0, 0 is a gap").
+export function zerosTrc({
+  zeros = [
+    [1, 60, 30],
+    [3, 150, 10],
+  ],
+} = {}) {
+  const names = ['HEAD', 'LSHO', 'RSHO', 'LHIP', 'RHIP', 'SACR'];
+  const frames = 200;
+  const lines = trcHeader('zeros.trc', names, frames);
+  const zero = (m, f) => zeros.some(([zm, start, length]) => zm === m && f >= start && f < start + length);
+  for (let f = 0; f < frames; f++) {
+    const t = f / 100;
+    const row = [f + 1, t.toFixed(2)];
+    for (let m = 0; m < names.length; m++) {
+      if (zero(m, f)) {
+        row.push('0.000', '0.000', '0.000');
+        continue;
+      }
+      const x = 800 * t + 100 * (m % 3) + 20 * Math.sin(2 * Math.PI * t + m);
+      const y = 150 * (m % 2) + 30 * Math.sin(Math.PI * t);
+      const z = 1700 - 250 * m + 15 * Math.cos(2 * Math.PI * t + 0.5 * m);
+      row.push(x.toFixed(3), y.toFixed(3), z.toFixed(3));
+    }
+    lines.push(row.join('\t'));
+  }
+  return lines.join('\n') + '\n';
+}

@@ -61,11 +61,11 @@ function fakeClients({ delay = () => 0 } = {}) {
           p.then(resolve, reject).finally(() => pending.delete(entry));
         });
       },
-      open(name, bytes) {
+      open(name, bytes, read) {
         if (client.disposed) return new Promise(() => {}); // a terminated worker never answers
         log.active++;
         log.maxActive = Math.max(log.maxActive, log.active);
-        log.opened.push({ name, lane });
+        log.opened.push({ name, lane, read });
         const body = new TextDecoder().decode(bytes);
         return client
           .track(
@@ -259,6 +259,18 @@ describe('runBatch', () => {
     expect(log.created).toBe(2);
     expect(loaded).toEqual(['a.trc', 'b.trc']);
     expect(entries.every((e) => e.status === 'done')).toBe(true);
+  });
+
+  it('reads every file as asked ("0, 0, 0 is a gap": the CLI\'s --zeros-missing)', async () => {
+    const { createClient, log } = fakeClients();
+    const entries = createEntries(
+      ['a.trc', 'b.trc', 'c.trc'].map((name) => ({ name, bytes: text(`data of ${name}`) })),
+    );
+    await runBatch(entries, { createClient, workers: 2, read: { zerosMissing: true } });
+    expect(log.opened.map((o) => o.read)).toEqual([0, 1, 2].map(() => ({ zerosMissing: true })));
+    const plain = fakeClients();
+    await runBatch(createEntries([{ name: 'd.trc', bytes: text('data of d') }]), { createClient: plain.createClient });
+    expect(plain.log.opened[0].read).toEqual({});
   });
 
   it('skips entries refused beforehand and survives a worker that cannot start', async () => {

@@ -11,7 +11,9 @@ import {
   METHOD_CHOICES,
   buildFillOptions,
   defaultChoice,
+  hasZeroTriplets,
   parameterGroups,
+  readOf,
   suggestNeighbours,
 } from '../../web/src/shared/options.js';
 import { chooseUpAxis, mmPerUnit, robustBounds } from '../../web/src/shared/geometry.js';
@@ -144,7 +146,15 @@ describe('names and gap rows', () => {
   it("rows carry the reason the core recorded with a user's review decision ('' for none)", () => {
     const core = {
       gaps: [
-        { marker: 'B', start: 2, end: 4, first_frame: 113, last_frame: 115, decided_by: 'user', decision_why: 'a swap' },
+        {
+          marker: 'B',
+          start: 2,
+          end: 4,
+          first_frame: 113,
+          last_frame: 115,
+          decided_by: 'user',
+          decision_why: 'a swap',
+        },
         { marker: 'A', start: 0, end: 0, first_frame: 111, last_frame: 111, decided_by: 'user' },
       ],
     };
@@ -403,6 +413,23 @@ describe('fill options', () => {
     const xyz = new Float64Array(3 * 4 * 3);
     for (let f = 0; f < 3; f++) xs.forEach((x, i) => (xyz[(f * 4 + i) * 3] = x));
     expect(suggestNeighbours(xyz, 4, 3, 0, 1, 2)).toEqual({ near: [3], second: [1, 2] });
+  });
+});
+
+describe('how files are read', () => {
+  it('passes only a true zerosMissing', () => {
+    expect(readOf()).toEqual({ zerosMissing: false });
+    expect(readOf({ zerosMissing: true })).toEqual({ zerosMissing: true });
+    expect(readOf({ zerosMissing: 'true', other: 1 })).toEqual({ zerosMissing: false });
+  });
+
+  it('offers "0, 0, 0 is a gap" for a TRC with a marker exactly at the origin', () => {
+    const xyz = Float64Array.from([1, 2, 3, 0, 0, 0.5, 4, 5, 6, 0, 0, 0]);
+    expect(hasZeroTriplets({ format: 'trc', xyz })).toBe(true);
+    expect(hasZeroTriplets({ format: 'c3d', xyz })).toBe(false); // C3D reads them as gaps anyway
+    expect(hasZeroTriplets({ format: 'trc', xyz: xyz.slice(0, 9) })).toBe(false); // 0, 0, 0.5 is a position
+    expect(hasZeroTriplets({ format: 'trc', xyz: Float64Array.from([NaN, NaN, NaN]) })).toBe(false);
+    expect(hasZeroTriplets(null)).toBe(false);
   });
 });
 

@@ -71,6 +71,20 @@ describe('the engine stopping', () => {
       'Opened "a.trc" with 5 notes: a; b; c (and 2 more).',
     );
   });
+
+  it("names the page's control where the core's note names a CLI flag", () => {
+    // the core's wording (core/src/io/reader_util.cpp)
+    const note =
+      'marker LSHO is exactly 0, 0, 0 in 30 frames (61-90): read as a position; if the exporter wrote zeros for a gap, use --zeros-missing';
+    const text = readerNotesMessage('z.trc', [note]);
+    expect(text).not.toMatch(/--zeros-missing/);
+    expect(text).toMatch(/if the exporter wrote zeros for a gap, tick "0, 0, 0 is a gap" beside Open file\.$/);
+    expect(
+      readerNotesMessage('z.trc', [
+        '3 markers are exactly 0, 0, 0 in some frames (read as positions; see --zeros-missing)',
+      ]),
+    ).toMatch(/see "0, 0, 0 is a gap" beside Open file\)\.$/);
+  });
 });
 
 describe('fill progress text', () => {

@@ -148,10 +148,16 @@ describe('createHandler (worker side)', () => {
     const { sent, post } = collect();
     await handle({ id: 1, type: 'open', name: 'walk.trc', bytes: bytes('PathFileType') }, post);
     await handle({ id: 2, type: 'fill', options: {} }, post);
-    expect(engine.fillOpened.mock.calls[0][3]).toEqual({ file: 'walk.trc', output: '', alternatives: false });
+    // (and how the open file was read, for its training trials)
+    expect(engine.fillOpened.mock.calls[0][3]).toEqual({
+      file: 'walk.trc',
+      output: '',
+      alternatives: false,
+      read: { zerosMissing: false },
+    });
     const context = { file: 'lab/walk.trc', output: 'walk_filled.trc', alternatives: true };
     await handle({ id: 3, type: 'fill', options: {}, context }, post);
-    expect(engine.fillOpened.mock.calls[1][3]).toEqual(context);
+    expect(engine.fillOpened.mock.calls[1][3]).toEqual({ ...context, read: { zerosMissing: false } });
     const filled = sent.at(-1).msg;
     expect(filled.type).toBe('filled');
     expect(filled.reportJson).toBe('{"tool":"gapless","file":"a.trc","gaps":[]}\n');
@@ -172,7 +178,7 @@ describe('createHandler (worker side)', () => {
     expect(engine.review.mock.calls[0]).toEqual([
       1,
       decisions,
-      { file: 'a.trc', output: 'a_filled.trc', alternatives: false },
+      { file: 'a.trc', output: 'a_filled.trc', alternatives: false, read: { zerosMissing: false } },
     ]);
     const { msg, transfer } = sent.at(-1);
     expect(msg.type).toBe('reviewed');
@@ -286,7 +292,17 @@ describe('GaplessClient (page side)', () => {
     const client = new GaplessClient(() => new FakeWorker(engine));
     await client.open('a.trc', bytes('PathFileType'));
     await client.fill({}, null, { file: 'a.trc', output: 'a_filled.trc', alternatives: true });
-    expect(engine.fillOpened.mock.calls[0][3]).toEqual({ file: 'a.trc', output: 'a_filled.trc', alternatives: true });
+    expect(engine.fillOpened.mock.calls[0][3]).toEqual({
+      file: 'a.trc',
+      output: 'a_filled.trc',
+      alternatives: true,
+      read: { zerosMissing: false },
+    });
+    // "0, 0, 0 is a gap": the worker reads the file so, and its training trials
+    await client.open('z.trc', bytes('PathFileType'), { zerosMissing: true });
+    expect(engine.open.mock.calls.at(-1)[1]).toEqual({ zerosMissing: true });
+    await client.fill({}, null, {});
+    expect(engine.fillOpened.mock.calls.at(-1)[3].read).toEqual({ zerosMissing: true });
     const reviewed = await client.review([{ gap: 0, action: 'reject' }]);
     expect(reviewed.type).toBe('reviewed');
     expect(await client.summary([{ file: 'x.trc', status: 'cancelled' }])).toBe(

@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { createEngine, outputText } from '../../web/src/worker/engine.js';
+import { zerosTrc } from '../e2e/synthetic.js';
 import {
   BALANCE_MARKER,
   BALANCE_TRIAL,
@@ -99,6 +100,51 @@ describe.each(BUILDS)('$name build', (build) => {
       expect(Array.from(t.xyz.slice(0, 3))).toEqual([1, 2, 3]);
       expect(Number.isNaN(t.xyz[3])).toBe(true);
       expect(t.gaps).toEqual([{ marker: 0, start: 1, end: 1, length: 1, atStart: false, atEnd: true }]);
+    });
+  });
+
+  // The page's "0, 0, 0 is a gap" is the CLI's --zeros-missing: the same
+  // gaps, and the same file written, byte for byte.
+  describe('wasm module: reading 0, 0, 0 as gaps', () => {
+    const text = zerosTrc();
+    it('reads exact zeros as positions by default, and as gaps when asked', () => {
+      const plain = engine.parse(text);
+      expect(plain.gaps).toEqual([]);
+      expect(plain.warnings.join(' ')).toMatch(/exactly 0, 0, 0 in .*--zeros-missing/);
+      const asGaps = engine.parse(text, { zerosMissing: true });
+      expect(asGaps.gaps.map(({ marker, start, end }) => [marker, start, end])).toEqual([
+        [1, 60, 89],
+        [3, 150, 159],
+      ]);
+      const opened = engine.open(text, { zerosMissing: true });
+      expect(opened.gaps).toEqual(asGaps.gaps);
+      engine.close(opened.handle);
+      // other values of the option are the default
+      expect(engine.parse(text, { zerosMissing: 'yes' }).gaps).toEqual([]);
+    });
+
+    it('fills them as the native CLI does with --zeros-missing', () => {
+      const opened = engine.open(text, { zerosMissing: true });
+      const result = engine.fillOpened(opened.handle, { method: 'linear' });
+      engine.close(opened.handle);
+      expect(result.report.filledCount).toBe(2);
+      const direct = engine.fill(text, { method: 'linear' }, null, { read: { zerosMissing: true } });
+      expect(outputText(direct)).toBe(outputText(result));
+      if (!cli) return console.warn('wasm.test: SKIPPING --zeros-missing vs CLI: no native CLI');
+      const dir = mkdtempSync(join(tmpdir(), 'gapless-zeros-'));
+      writeFileSync(join(dir, 'in.trc'), text);
+      execFileSync(
+        cli,
+        ['fill', join(dir, 'in.trc'), '-o', join(dir, 'out.trc'), '--method', 'linear', '--zeros-missing'],
+        {
+          stdio: 'pipe',
+        },
+      );
+      const cliText = readFileSync(join(dir, 'out.trc'), 'utf8');
+      expect(outputText(result)).toBe(cliText);
+      // and without the option, nothing to fill: the file as it was
+      const plain = engine.fill(text, { method: 'linear' });
+      expect(outputText(plain)).toBe(text);
     });
   });
 

@@ -12,17 +12,21 @@ const seconds = (ms) => `${(ms / 1000).toFixed(2)} s`;
 
 export class BatchPanel {
   // el: {panel, table, status, download, cancel, close}. createClient(lane)
-  // -> a GaplessClient; workers: pool size; getOptions() -> fill options
-  // (read when a batch starts); checkFile(name, size) -> null or why the
+  // -> a GaplessClient; workers: pool size; getOptions() -> fill options and
+  // getRead() -> how files are read (both asked when a batch starts); checkFile(name, size) -> null or why the
   // file is refused before it is read; onOpen(entry) when a row is clicked;
   // nextRequest() -> the page's next request number, which the table carries
   // as data-request while its data-state goes reading, running, then done,
   // cancelled or failed.
-  constructor(el, { createClient, workers, getOptions, checkFile = () => null, onOpen = () => {}, nextRequest }) {
+  constructor(
+    el,
+    { createClient, workers, getOptions, getRead = () => ({}), checkFile = () => null, onOpen = () => {}, nextRequest },
+  ) {
     this.el = el;
     this.createClient = createClient;
     this.workers = workers;
     this.getOptions = getOptions;
+    this.getRead = getRead;
     this.checkFile = checkFile;
     this.onOpen = onOpen;
     let requests = 0;
@@ -30,6 +34,7 @@ export class BatchPanel {
     this.entries = [];
     this.rows = [];
     this.options = null;
+    this.read = {};
     this.summary = null;
     this.abort = null;
     this.running = false;
@@ -130,6 +135,7 @@ export class BatchPanel {
         return null;
       }
       this.options = this.getOptions();
+      this.read = this.getRead();
       return await this.run([]);
     });
   }
@@ -173,6 +179,7 @@ export class BatchPanel {
       createClient: this.createClient,
       workers: this.workers,
       options: this.options,
+      read: this.read,
       onUpdate: (entry) => this.queueRow(entry),
       signal: this.abort.signal,
       training,
@@ -195,6 +202,7 @@ export class BatchPanel {
     if (!training.length) return null;
     return this.guardedRun(async () => {
       this.options = this.getOptions();
+      this.read = this.getRead();
       requeue(this.entries);
       for (const entry of this.entries) this.renderRow(entry);
       return await this.run(training);

@@ -79,16 +79,25 @@ function slimTrial(t) {
 const isCancel = (e) => e && e.name === 'CancelledError';
 
 // Works off the queued entries with at most `workers` clients at once.
-// createClient(lane) -> {open(name, bytes), fill(options, onProgress,
+// createClient(lane) -> {open(name, bytes, read), fill(options, onProgress,
 // context), dispose()} (a GaplessClient). A client whose file failed is disposed and
 // the next file gets a fresh one, so a worker left broken by one file cannot
 // fail the rest. onUpdate(entry) after every change. `training`: entries
 // whose frames train every other entry's fill (core fill_trained; never an
-// entry's own). Resolves to
+// entry's own). `read`: how every file is read ({zerosMissing}). Resolves to
 // {totalMs, fillSumMs, wallSumMs, workers, done, failed, cancelled}.
 export async function runBatch(
   entries,
-  { createClient, workers = 1, options = {}, onUpdate = () => {}, now = defaultNow, signal, training = [] } = {},
+  {
+    createClient,
+    workers = 1,
+    options = {},
+    read = {},
+    onUpdate = () => {},
+    now = defaultNow,
+    signal,
+    training = [],
+  } = {},
 ) {
   for (const t of training) if (!t.bytes && t.load) t.bytes = await t.load();
   const queue = entries.filter((e) => e.status === 'queued');
@@ -113,7 +122,7 @@ export async function runBatch(
     try {
       if (!entry.bytes && entry.load) entry.bytes = await entry.load();
       if (cancelled) throw Object.assign(new Error('cancelled'), { name: 'CancelledError' });
-      const opened = await client.open(entry.name, entry.bytes);
+      const opened = await client.open(entry.name, entry.bytes, read);
       entry.openMs = now() - start;
       entry.trial = slimTrial(opened.trial);
       onUpdate(entry);

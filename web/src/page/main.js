@@ -24,6 +24,7 @@ import { installDropTarget, readFileBytes } from './files.js';
 import { EXAMPLES } from './examples.js';
 import { isMarkerFileName } from '../shared/filetype.js';
 import { fileTooLargeMessage } from '../shared/messages.js';
+import { hasZeroTriplets } from '../shared/options.js';
 
 const $ = (id) => document.getElementById(id);
 const ui = {
@@ -37,7 +38,16 @@ const ui = {
   download: $('download-button'),
   report: $('report-button'),
   dropOverlay: $('drop-overlay'),
+  zerosLabel: $('zeros-missing-label'),
+  zeros: $('zeros-missing'),
 };
+
+// "0, 0, 0 is a gap": offered for a TRC that has such samples, and kept in
+// view while it is ticked.
+function showReadOptions(trial) {
+  ui.zeros.checked = session.read.zerosMissing;
+  ui.zerosLabel.hidden = !(session.read.zerosMissing || hasZeroTriplets(trial));
+}
 
 // The session starts the worker at once; the views it draws into are made
 // below, before anything can reach them (the worker's first reply).
@@ -58,6 +68,7 @@ const session = new Session({
     ready: (defaults) => form.showDefaults(defaults),
     opening: () => playback.stop(),
     opened: (reply) => {
+      showReadOptions(reply.trial);
       trialView.showTrial(session.file.name, reply);
       form.setMarkers(reply.trial.markers);
       review.show(null, null);
@@ -169,6 +180,7 @@ const suspects = new SuspectsPanel(
 suspects.installKeys(document);
 
 ui.fill.addEventListener('click', () => session.fillWith(form.options()));
+ui.zeros.addEventListener('change', () => session.setZerosMissing(ui.zeros.checked));
 ui.cancel.addEventListener('click', () => session.cancel());
 ui.download.addEventListener('click', () => session.filled && downloadFilled(session.file, session.filled));
 ui.report.addEventListener('click', () => session.filled && downloadReport(session.file, session.filled));
@@ -187,6 +199,7 @@ const batch = new BatchPanel(
     createClient: () => new GaplessClient(createWorker),
     workers: poolSize(navigator.hardwareConcurrency),
     getOptions: () => form.options(),
+    getRead: () => session.read,
     checkFile: fileTooLargeMessage,
     onOpen: (entry) => session.openBytes(entry.name, entry.bytes),
     nextRequest: () => session.nextRequest(),

@@ -44,6 +44,7 @@ export class Session {
     this.view = { ...NO_VIEW, ...view };
     this.readFile = readFile;
     this.file = null; // {name, bytes}
+    this.read = { zerosMissing: false }; // how files are read (the worker's readOf)
     this.trial = null; // the open reply's trial (original xyz, NaN = missing)
     this.skeleton = null;
     this.filled = null; // the fill (or review) reply, with its options and coreReport (its reportJson, parsed)
@@ -206,7 +207,7 @@ export class Session {
     this.openingRequest = request;
     this.changed();
     try {
-      const reply = await this.client.open(name, bytes);
+      const reply = await this.client.open(name, bytes, this.read);
       // A later request (another file) replaced this one: the worker's file
       // is not the page's any more, and nothing of this one is shown.
       if (!this.isCurrent(request)) {
@@ -244,6 +245,15 @@ export class Session {
       if (this.openingRequest === request) this.opening = false;
       this.changed();
     }
+  }
+
+  // "0, 0, 0 is a gap" (the CLI's --zeros-missing): files are read that way
+  // from now on, and the open file is read again (a fill of it is stopped:
+  // its gaps are not the file's any more).
+  setZerosMissing(on) {
+    if (this.read.zerosMissing === !!on) return;
+    this.read = { ...this.read, zerosMissing: !!on };
+    if (this.file) return this.openBytes(this.file.name, this.file.bytes);
   }
 
   // ---------- fill / cancel
@@ -307,7 +317,7 @@ export class Session {
     };
     try {
       if (!this.workerHasFile) {
-        await this.client.open(this.file.name, this.file.bytes);
+        await this.client.open(this.file.name, this.file.bytes, this.read);
         this.workerHasFile = true;
       }
       const reply = await this.client.fill(

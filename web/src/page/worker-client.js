@@ -90,18 +90,19 @@ export class GaplessClient {
   // again): the worker gets a copy, transferred, not cloned. A large file is
   // copied a slice per task, so a 170 MB trial does not hold the page's
   // thread for seconds; requests made meanwhile wait for it, in order.
-  open(name, bytes) {
+  // `read`: how it is read ({zerosMissing}; the worker's readOf).
+  open(name, bytes, read = {}) {
     if (bytes.length <= COPY_SLICE) {
       return this.afterCopy(() => {
         const copy = bytes.slice();
-        return this.request('open', { name, bytes: copy }, { transfer: [copy.buffer] });
+        return this.request('open', { name, bytes: copy, read }, { transfer: [copy.buffer] });
       });
     }
     const copying = copyInSlices(bytes);
     const sent = this.afterCopy(() => copying).then((copy) => {
       if (this.copying === guard) this.copying = null;
       if (this.disposed) throw new CancelledError();
-      return this.request('open', { name, bytes: copy }, { transfer: [copy.buffer] });
+      return this.request('open', { name, bytes: copy, read }, { transfer: [copy.buffer] });
     });
     const guard = sent.catch(() => {});
     this.copying = guard;

@@ -49,10 +49,18 @@ export function readerNotesMessage(name, warnings) {
   if (!warnings || !warnings.length) return null;
   const shown = warnings
     .slice(0, 3)
-    .map((w) => String(w).replace(/[.\s]+$/, ''))
+    .map((w) => pageWording(String(w)).replace(/[.\s]+$/, ''))
     .join('; ');
   const more = warnings.length > 3 ? ` (and ${warnings.length - 3} more)` : '';
   return `Opened "${name}" with ${warnings.length === 1 ? 'a note' : `${warnings.length} notes`}: ${shown}${more}.`;
+}
+
+// The core's reader notes name the CLI's flags; the page names its own
+// control for the same thing.
+function pageWording(note) {
+  return note
+    .replace(/use --zeros-missing/g, 'tick "0, 0, 0 is a gap" beside Open file')
+    .replace(/see --zeros-missing/g, 'see "0, 0, 0 is a gap" beside Open file');
 }
 
 // The status text while a fill runs: how far (per cent of the core's steps:

@@ -1,5 +1,5 @@
 // The method selector's choice + parameter fields -> the options object the
-// bindings read (wasm/bindings.cpp read_options). Pure, tested in Vitest.
+// bindings read (wasm/bindings.cpp read_options_of). Pure, tested in Vitest.
 //
 // The defaults are the core's (the module's defaults(), sent with the
 // worker's ready reply), under the same keys as the options: the page holds
@@ -108,4 +108,21 @@ export function suggestNeighbours(xyz, numMarkers, numFrames, marker, nearCount 
     near: dist.slice(0, nearCount).map((d) => d[1]),
     second: dist.slice(nearCount, nearCount + secondCount).map((d) => d[1]),
   };
+}
+
+// How a file is read: {zerosMissing: true} is the CLI's --zeros-missing (a
+// TRC marker at exactly 0, 0, 0 is a gap; other formats ignore it). The
+// bindings always get both keys (wasm/bindings.cpp read_options_of).
+export function readOf(read) {
+  return { zerosMissing: !!(read && read.zerosMissing === true) };
+}
+
+// Whether a trial (as the page got it: format, xyz, numFrames, markers)
+// holds a marker at exactly 0, 0, 0 in some frame: the case for the
+// "0, 0, 0 is a gap" option (TRC only).
+export function hasZeroTriplets(trial) {
+  if (!trial || trial.format !== 'trc' || !trial.xyz) return false;
+  const xyz = trial.xyz;
+  for (let i = 0; i + 2 < xyz.length; i += 3) if (xyz[i] === 0 && xyz[i + 1] === 0 && xyz[i + 2] === 0) return true;
+  return false;
 }

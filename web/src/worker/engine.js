@@ -2,6 +2,7 @@
 // values; here a failure becomes a thrown Error with the core's message, and
 // the progress callback is wrapped so a JS exception can never unwind
 // through wasm frames.
+import { readOf } from '../shared/options.js';
 
 export class GaplessError extends Error {
   constructor(message) {
@@ -39,7 +40,8 @@ function safeCallback(onProgress) {
 // What names the trial in the core's report and summary line: {file (the
 // input's name), output (the filled file's name), alternatives (true: keep
 // every candidate's fill per gap, for a later review), training (other trials
-// whose frames train the fill: [{name, bytes}])}. The bindings take it
+// whose frames train the fill: [{name, bytes}]), read (how the file and its
+// training trials are read: readOf)}. The bindings take it
 // as their last argument, always given (embind counts the arguments).
 function contextOf(context) {
   const c = context || {};
@@ -47,6 +49,8 @@ function contextOf(context) {
   if (typeof c.file === 'string') out.file = c.file;
   if (typeof c.output === 'string') out.output = c.output;
   if (c.alternatives === true) out.alternatives = true;
+  // How the file (fill) and its training trials are read: readOf.
+  if (c.read) out.read = readOf(c.read);
   // Trials to train on (core fill_trained): [{name, bytes}].
   if (Array.isArray(c.training))
     out.training = c.training.map((t) => ({ name: String(t.name ?? ''), bytes: asBytes(t.bytes) }));
@@ -62,8 +66,8 @@ export function createEngine(module) {
     defaults: () => (typeof module.defaults === 'function' ? module.defaults() : {}),
     // -> {markers, rate, units, format, extension, numFrames, frameNumbers,
     //     times, xyz, gaps, missingFraction, warnings, parseMs}
-    parse(bytes) {
-      return check(module.parse(asBytes(bytes)));
+    parse(bytes, read = {}) {
+      return check(module.parse(asBytes(bytes), readOf(read)));
     },
     // -> {xyz, report: {gaps, warnings, pcsUsed, filledCount, unfilledCount},
     //     reportJson (the core's JSON report, the CLI's --report), summaryLine
@@ -73,8 +77,8 @@ export function createEngine(module) {
       return check(module.fillFile(asBytes(bytes), options, safeCallback(onProgress), contextOf(context)));
     },
     // Parse once and keep the trial in wasm: -> parse()'s fields + handle.
-    open(bytes) {
-      return check(module.openTrial(asBytes(bytes)));
+    open(bytes, read = {}) {
+      return check(module.openTrial(asBytes(bytes), readOf(read)));
     },
     // Fill a copy of an opened trial: -> as fill().
     fillOpened(handle, options = {}, onProgress = null, context = {}) {

@@ -4,6 +4,7 @@
 import { buildSkeleton } from '../shared/skeleton.js';
 import { chooseUpAxis } from '../shared/geometry.js';
 import { OUT_OF_MEMORY } from '../shared/protocol.js';
+import { readOf } from '../shared/options.js';
 
 // A wasm trap or an Emscripten abort leaves the module's state undefined; after
 // running out of memory the wasm memory (which never shrinks) stays at its
@@ -76,6 +77,9 @@ export function createHandler(loadEngine) {
       output: typeof c.output === 'string' ? c.output : '',
       alternatives: c.alternatives === true,
       ...(Array.isArray(c.training) ? { training: c.training } : {}),
+      // training trials are read as the open file was (the CLI's one
+      // --zeros-missing for every file it reads)
+      read: current.read,
     };
   };
 
@@ -91,8 +95,9 @@ export function createHandler(loadEngine) {
         // A new file replaces the open one, even when it fails to parse.
         if (current) e.close(current.handle);
         current = null;
-        const trial = e.open(bytes);
-        current = { name: msg.name, handle: trial.handle };
+        const read = readOf(msg.read);
+        const trial = e.open(bytes, read);
+        current = { name: msg.name, handle: trial.handle, read };
         const m = trial.markers.length;
         const n = trial.numFrames;
         const skeleton = buildSkeleton(trial.markers, trial.xyz, n);
