@@ -293,6 +293,25 @@ TEST(TrcWrite, MeasuredCellsKeepTextFilledUseFileDecimalsMissingKeepsText) {
   EXPECT_NE(write_ok(t).find("\n2\t0.010\t  1.10000\t\t\t4.00000"), std::string::npos);
 }
 
+// A time cell the reader read as missing (a NaN spelling) keeps its text,
+// like a missing coordinate: writing an unfilled file changes nothing.
+TEST(TrcWrite, MissingTimeCellsKeepTheirSpelling) {
+  const std::string text = two_markers(
+      "1\tNaN\t1.5\t2\t3\t4\t5\t6\n"
+      "2\t-1.#IND\t1.5\t2\t3\t4\t5\t6\n"
+      "3\tnan\t1.5\t2\t3\t\t\t\n");
+  Trial t = read_ok(text);
+  EXPECT_TRUE(std::isnan(t.times[0]));
+  EXPECT_TRUE(std::isnan(t.times[1]));
+  EXPECT_EQ(write_ok(t), text);
+  // and with a fill in those rows, the labels still keep theirs
+  t.at(2, 1, 0) = 4, t.at(2, 1, 1) = 5, t.at(2, 1, 2) = 6;
+  const std::string out = write_ok(t);
+  EXPECT_NE(out.find("\n1\tNaN\t1.5\t"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n2\t-1.#IND\t1.5\t"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n3\tnan\t1.5\t2\t3\t4"), std::string::npos) << out;
+}
+
 TEST(TrcWrite, FilledValuesGetAtLeastMicrometrePrecision) {
   Trial mm = read_ok(two_markers("1\t0\t1.5\t2\t3\t\t5\t\n"));
   mm.at(0, 1, 0) = 4.123456;

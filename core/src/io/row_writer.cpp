@@ -74,7 +74,10 @@ void append_label(std::string& out, double value, std::string_view original, boo
     double parsed = 0;
     const std::string_view t = text::trim(original);
     const bool number = text::parse_number(t, &parsed);
-    if ((number && text::same_bits(parsed, value)) || (!number && std::isnan(value) && t.empty())) {
+    // A missing label keeps its own text too: empty, or a NaN spelling
+    // ("NaN", "-1.#IND"), as the reader read it.
+    if ((number && text::same_bits(parsed, value)) ||
+        (!number && std::isnan(value) && (t.empty() || text::is_nan_text(t)))) {
       out += trim_original ? t : original;
       return;
     }
