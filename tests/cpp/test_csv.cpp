@@ -149,6 +149,31 @@ TEST(CsvRead, ViconNexusExportKeepsOtherSections) {
   EXPECT_EQ(write_ok(t), kVicon);
 }
 
+// Excel's "CSV UTF-8" starts the file with a byte-order mark: not part of the
+// first cell. A Vicon export and a headerless file were refused with it.
+TEST(CsvRead, AByteOrderMarkIsNotPartOfTheFirstCellAndIsWrittenBack) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const Trial vicon = read_ok(bom + kVicon);
+  EXPECT_EQ(vicon.markers, (std::vector<std::string>{"Sub:LASI", "Sub:RASI"}));
+  EXPECT_EQ(vicon.rate, 100);
+  EXPECT_TRUE(vicon.missing(0, 1));
+  EXPECT_EQ(write_ok(vicon), bom + kVicon);
+  const std::string headerless = bom + "10.5,2,3,4,5,6\n11,2,3,,,\n";
+  Trial t = read_ok(headerless);
+  EXPECT_EQ(t.markers, (std::vector<std::string>{"M1", "M2"}));
+  EXPECT_EQ(t.at(0, 0, 0), 10.5);
+  EXPECT_EQ(write_ok(t), headerless);
+  t.at(1, 1, 0) = 4, t.at(1, 1, 1) = 5, t.at(1, 1, 2) = 6;  // filled
+  EXPECT_EQ(write_ok(t).substr(0, 18), bom + "10.5,2,3,4,5,6\n");
+  const std::string named = bom + "Frame,Time,A_X,A_Y,A_Z\n1,0,1,2,3\n2,0.01,1,2,3\n";
+  const Trial n = read_ok(named);
+  EXPECT_EQ(n.markers, (std::vector<std::string>{"A"}));
+  EXPECT_EQ(n.frame_numbers, (std::vector<double>{1, 2}));
+  EXPECT_EQ(write_ok(n), named);
+  // written as another format, no mark
+  EXPECT_EQ(write_trial_as(n, Format::Trc)->substr(0, 12), "PathFileType");
+}
+
 TEST(CsvRead, ViconDevicesSectionBeforeTrajectories) {
   const std::string text = std::string("Devices\n1000\n,,FP1\nFrame,Sub Frame,Fx\n,,N\n1,0,5\n\n") +
                            "Trajectories\n100\n,,S:A,,\nFrame,Sub Frame,X,Y,Z\n,,mm,mm,mm\n"

@@ -41,6 +41,10 @@ struct SourceInfo {
   char delimiter = '\t';
   std::string line_ending = "\n";
   bool final_newline = true;
+  // CSV: the file starts with a UTF-8 byte-order mark, which the stored lines
+  // leave out (it is not part of the first cell) and the writer puts back.
+  // Other formats keep it in their first header line.
+  bool bom = false;
   // Verbatim lines before the first data row (without line endings), in order;
   // for TRC the five header lines plus any blank separator lines.
   std::vector<std::string> header_lines;

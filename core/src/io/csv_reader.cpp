@@ -46,7 +46,11 @@ Result<Trial> read_csv(std::string_view bytes) {
   const std::string empty = reader::empty_message(bytes);
   if (!empty.empty()) return make_error(empty);
   const text::Lines split = text::split_lines(bytes);
-  const std::vector<std::string_view>& lines = split.lines;
+  // A byte-order mark (Excel's "CSV UTF-8") is not part of the first cell:
+  // the layout, the rows and the stored lines go without it (SourceInfo::bom).
+  std::vector<std::string_view> lines = split.lines;
+  const bool bom = !lines.empty() && lines[0].substr(0, 3) == "\xEF\xBB\xBF";
+  if (bom) lines[0].remove_prefix(3);
   const char delimiter = detect_delimiter(lines);
 
   Result<csv::Layout> found = csv::find_layout(lines, delimiter);
@@ -57,6 +61,7 @@ Result<Trial> read_csv(std::string_view bytes) {
   trial.warnings = std::move(layout.warnings);
   SourceInfo& source = trial.source;
   source.format = Format::Csv;
+  source.bom = bom;
   source.delimiter = delimiter;
   source.line_ending = split.line_ending;
   source.final_newline = split.final_newline;

@@ -20,7 +20,8 @@ Result<std::string> write_csv(const Trial& trial) {
   std::string out;
   if (reproduce) {
     const std::string_view eol = s.line_ending;
-    out.reserve(rows::source_rows_capacity(s));
+    out.reserve(rows::source_rows_capacity(s) + 3);
+    if (s.bom) out += "\xEF\xBB\xBF";
     rows::append_lines(out, s.header_lines, eol);
     for (std::size_t f = 0; f < frames; ++f) {
       rows::append_source_row(out, trial, f, format, s.missing_text, scratch);
