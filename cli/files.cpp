@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -190,6 +191,42 @@ bool read_input_bytes(const std::string& path, std::string* bytes, std::string* 
   return true;
 }
 
+namespace {
+
+std::string octal_mode(mode_t mode) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%03o", static_cast<unsigned>(mode & 0777));
+  return buf;
+}
+
+// The file a symlink that points to nothing yet names (its last link's
+// target, relative to that link's folder); "" where `path` is not such a
+// link. `loop`: the links go round (ELOOP).
+std::string dangling_target(const std::string& path, bool* loop) {
+  *loop = false;
+  struct stat lst {}, st {};
+  if (::lstat(path.c_str(), &lst) != 0 || !S_ISLNK(lst.st_mode)) return "";
+  if (::stat(path.c_str(), &st) == 0) return "";
+  if (errno == ELOOP) {
+    *loop = true;
+    return "";
+  }
+  std::string at = path;
+  for (int hop = 0; hop < 40; ++hop) {
+    char buf[PATH_MAX];
+    const ssize_t n = ::readlink(at.c_str(), buf, sizeof buf - 1);
+    if (n < 0) return at;  // no longer a link: the file to create
+    std::string next(buf, static_cast<std::size_t>(n));
+    if (next.empty()) return "";
+    if (next[0] != '/') next = folder_of(at) + "/" + next;
+    at = next;
+  }
+  *loop = true;
+  return "";
+}
+
+}  // namespace
+
 FileId identify(const std::string& path) {
   FileId id;
   struct stat st {};
@@ -198,12 +235,16 @@ FileId identify(const std::string& path) {
     id.device = st.st_dev;
     id.inode = st.st_ino;
   }
+  // A symlink to a file not there yet stands for that file.
+  bool loop = false;
+  const std::string dangling = id.exists ? "" : dangling_target(path, &loop);
+  const std::string& named = dangling.empty() ? path : dangling;
   char buf[PATH_MAX];
-  const std::string folder = folder_of(path);
+  const std::string folder = folder_of(named);
   if (::realpath(folder.c_str(), buf) != nullptr) {
-    id.normalized = std::string(buf) + "/" + base_name(path);
+    id.normalized = std::string(buf) + "/" + base_name(named);
   } else {
-    id.normalized = path;
+    id.normalized = named;
   }
   return id;
 }
@@ -213,9 +254,16 @@ bool same_file(const FileId& a, const FileId& b) {
   return lower(a.normalized) == lower(b.normalized);
 }
 
+
 bool write_output(const std::string& path, const std::string& data, std::string* error) {
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
+  bool loop = false;
+  const std::string dangling = exists ? "" : dangling_target(path, &loop);
+  if (loop) {
+    *error = path + ": is a symlink loop; name an output file";
+    return false;
+  }
   if (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {
     // Not a file to replace: write through. A FIFO with no reader would
     // block forever, so it is opened without blocking first.
@@ -242,8 +290,16 @@ bool write_output(const std::string& path, const std::string& data, std::string*
                                        "refusing to write over it"));
     return false;
   }
-  // Through a symlink, the file it points to is replaced, not the link.
-  std::string target = path;
+  // A file whose owner took every write permission away is not replaced
+  // (root could replace it, and would not be asked).
+  if (exists && (st.st_mode & 0222) == 0) {
+    *error = path + ": is write-protected (mode " + octal_mode(st.st_mode) +
+             "); not replaced: name another output, or make it writable first";
+    return false;
+  }
+  // Through a symlink, the file it points to is replaced, not the link; a
+  // link to a file not there yet creates that file.
+  std::string target = dangling.empty() ? path : dangling;
   char resolved[PATH_MAX];
   if (exists && ::realpath(path.c_str(), resolved) != nullptr) target = resolved;
   std::string tmpl = folder_of(target) + "/." + base_name(target) + ".gapless-XXXXXX";

@@ -124,6 +124,48 @@ TEST_F(Cli, OutputsThroughASymlinkReplaceTheTargetAndKeepTheLink) {
   EXPECT_EQ(st.st_mode & 0777, 0640u) << "the replaced file keeps its permissions";
 }
 
+// A symlink to a file not there yet: the file is created, the link stays
+// (it was replaced by a regular file); a loop is named; and a link counts as
+// its target when outputs are compared.
+TEST_F(Cli, ADanglingSymlinkOutputCreatesItsTargetAndKeepsTheLink) {
+  const std::string in = gapped_trc(), target = tmp_ + "/made.trc", link = tmp_ + "/to-made.trc";
+  fs::create_symlink("made.trc", link);
+  CliRun r = run_cli("fill " + in + " -o " + link);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(read_trial(read_file(target)).ok());
+  // the report named as the link's target is the same file as -o
+  fs::remove(target);
+  r = run_cli("fill " + in + " -o " + link + " --report " + target);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("is the same file as -o"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(target));
+  fs::create_symlink("loop-b", tmp_ + "/loop-a");
+  fs::create_symlink("loop-a", tmp_ + "/loop-b");
+  r = run_cli("fill " + in + " -o " + tmp_ + "/loop-a --method linear");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("is a symlink loop"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_symlink(tmp_ + "/loop-a"));
+}
+
+// An output whose every write permission was taken away is not replaced,
+// even by root (who would not be asked), directly or through a link.
+TEST_F(Cli, AWriteProtectedOutputIsNotReplaced) {
+  const std::string in = gapped_trc(), out = tmp_ + "/kept.trc", link = tmp_ + "/to-kept.trc";
+  write("kept.trc", "keep me");
+  chmod(out.c_str(), 0444);
+  fs::create_symlink(out, link);
+  for (const std::string& o : {out, link}) {
+    CliRun r = run_cli("fill " + in + " -o " + o + " --method linear");
+    EXPECT_NE(r.code, 0) << o;
+    EXPECT_NE(r.out.find("is write-protected (mode 444); not replaced"), std::string::npos) << r.out;
+    EXPECT_EQ(read_file(out), "keep me");
+  }
+  chmod(out.c_str(), 0644);
+  EXPECT_EQ(run_cli("fill " + in + " -o " + out).code, 0);
+  EXPECT_TRUE(read_trial(read_file(out)).ok());
+}
+
 TEST_F(Cli, EightWritersOfOneOutputAllSucceedAndLeaveNoTemporaryFile) {
   const std::string in = gapped_trc(), out = tmp_ + "/out.trc";
   std::vector<pid_t> pids;
