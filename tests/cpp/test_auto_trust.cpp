@@ -639,7 +639,16 @@ TEST(AutoTrust, AWinnerOverTheModelAverageStatesATemperedExpectation) {
     if (!blend || blend->simulated == 0 || !blend->note.empty() ||  // blend did not fill it
         !(blend->mean_error > own->mean_error))
       continue;
-    // (A blend fill off the body would make pca the reference: not on this trial.)
+    // Blend is the reference only where its fill stays on the body: where a
+    // validated candidate's fill left it, the ranking says so by counting
+    // fewer candidates ("the lowest of the N validated candidates whose
+    // fills stay on the body"; ghost markers of this file).
+    int validated = 0;
+    for (const MethodScore& e : g.expected) validated += e.simulated > 0 && e.note.empty();
+    const std::string phrase = "the lowest of the ";
+    const size_t at = g.decision_why.find(phrase);
+    if (at != std::string::npos && std::stoi(g.decision_why.substr(at + phrase.size())) < validated)
+      continue;
     ++winners;
     const double tol = 1e-9 * own->mean_error;
     EXPECT_GE(g.expected_mean, own->mean_error - tol) << g.gap.start;
@@ -710,72 +719,76 @@ TEST(AutoTrust, AFillThatBreaksItsSegmentExpectsAtLeastTheBreak) {
   EXPECT_TRUE(said);
 }
 
-// A fill whose checks find it at odds with the trial (here a distance to a
-// rigid neighbour outside its measured range) is held to half the limit. In
-// kineticstoolkit/racing_full.c3d, blend's fill of NAG over file frames 582-586 expects 13.0 mm
-// and moves NAG 24 mm off its distance to LateralEpicondyleL.
+// A fill whose checks find it at odds with the trial (a distance to a rigid
+// neighbour outside its measured range, a jump at a border, frames that move
+// harder than its simulated gaps) is held to half the limit. In
+// kineticstoolkit/racing_full.c3d several are (arm markers of a wheelchair
+// racer); each is checked, and one of them under a higher limit and accepted.
 TEST(AutoTrust, AFillWithAWarningIsHeldToHalfTheLimit) {
   GAPLESS_REQUIRE_DATA(dir);
   Result<Trial> read = read_trial(testing::read_file(dir + "/kineticstoolkit/racing_full.c3d"));
   ASSERT_TRUE(read.ok()) << read.error();
   const Trial gapped = *read;
-  auto nag = [&](const FillReport& r) -> const GapResult* {
-    for (const GapResult& g : r.gaps)
-      if (gapped.markers[g.gap.marker] == "NAG" && gapped.frame_numbers[g.gap.start] == 582)
-        return &g;
-    return nullptr;
-  };
+  const double mm = mm_per_unit(gapped.units);  // the file is in metres
   FillOptions o;
   o.method = Method::Auto;
   Trial t = gapped;
   Result<FillReport> r = fill(t, o);
   ASSERT_TRUE(r.ok());
-  const GapResult* g = nag(*r);
+  const std::string rule = " mm > limit 12.5 mm (half the limit for a fill with a warning: ";
+  const GapResult* g = nullptr;
+  int held = 0;
+  for (const GapResult& x : r->gaps) {
+    if (x.reason.find(rule) == std::string::npos) continue;
+    ++held;
+    EXPECT_FALSE(x.filled);
+    EXPECT_TRUE(x.over_limit);
+    EXPECT_EQ(x.held_limit_mm, 12.5);
+    EXPECT_GT(x.expected_mean * mm, 12.5) << x.reason;
+    EXPECT_LE(x.expected_mean * mm, 25.0) << x.reason;
+    for (int f = x.gap.start; f <= x.gap.end; ++f) EXPECT_TRUE(t.missing(f, x.gap.marker));
+    ASSERT_EQ(x.held.size(), static_cast<size_t>(x.gap.length()) * 3);
+    if (!g) g = &x;
+  }
+  ASSERT_GT(held, 2);
   ASSERT_NE(g, nullptr);
-  EXPECT_FALSE(g->filled);
-  EXPECT_TRUE(g->over_limit);
-  const double mm = mm_per_unit(gapped.units);  // the file is in metres
-  EXPECT_GT(g->expected_mean * mm, 12.5);
-  EXPECT_LT(g->expected_mean * mm, 25.0);
-  EXPECT_NE(g->reason.find("> limit 12.5 mm (half the limit for a fill with a warning: segment "
-                           "length: the distance to LateralEpicondyleL"),
-            std::string::npos)
-      << g->reason;
-  EXPECT_EQ(g->held_limit_mm, 12.5);
-  for (int f = g->gap.start; f <= g->gap.end; ++f) EXPECT_TRUE(t.missing(f, g->gap.marker));
-  ASSERT_EQ(g->held.size(), static_cast<size_t>(g->gap.length()) * 3);
+  const std::string name = gapped.markers[g->gap.marker];
+  auto same_gap = [&](const FillReport& rep) -> const GapResult* {
+    for (const GapResult& x : rep.gaps)
+      if (x.gap.marker == g->gap.marker && x.gap.start == g->gap.start) return &x;
+    return nullptr;
+  };
+  // The warning it was held for, as the reason quotes it.
+  const size_t from = g->reason.find(rule) + rule.size();
+  const std::string warning = g->reason.substr(from, g->reason.size() - from - 1);
   // Under half a higher limit it is filled, with the fill that was held and
   // its warning.
   Trial higher = gapped;
-  o.max_expected_error_mm = 30;
+  o.max_expected_error_mm = 2 * g->expected_mean * mm + 1;
   Result<FillReport> hr = fill(higher, o);
   ASSERT_TRUE(hr.ok());
-  const GapResult* h = nag(*hr);
+  const GapResult* h = same_gap(*hr);
   ASSERT_NE(h, nullptr);
   EXPECT_TRUE(h->filled) << h->reason;
   bool warned = false;
-  for (const std::string& w : h->warnings) warned |= w.rfind("segment length:", 0) == 0;
-  EXPECT_TRUE(warned);
+  for (const std::string& w : h->warnings) warned |= w == warning;
+  EXPECT_TRUE(warned) << warning;
   for (int f = h->gap.start; f <= h->gap.end; ++f)
     for (int a = 0; a < 3; ++a)
       ASSERT_EQ(higher.at(f, h->gap.marker, a), g->held[(f - h->gap.start) * 3 + a]);
   // Accepted explicitly under the default limit: written, and said so.
   Trial accepted = gapped;
   o.max_expected_error_mm = kDefaultMaxExpectedErrorMm;
-  o.accept = {{"NAG", g->gap.start}};
+  o.accept = {{name, g->gap.start}};
   Result<FillReport> ar = fill(accepted, o);
   ASSERT_TRUE(ar.ok());
-  const GapResult* a = nag(*ar);
+  const GapResult* a = same_gap(*ar);
   ASSERT_NE(a, nullptr);
   EXPECT_TRUE(a->filled);
+  const std::string said_as = "accepted over the limit: " + g->reason.substr(std::string("best candidate ").size());
   int said = 0;
-  for (const std::string& w : a->warnings)
-    said += w.rfind(
-                "accepted over the limit: blend expects 13.0 mm > limit 12.5 mm (half the "
-                "limit for a fill with a warning: segment length: the distance to "
-                "LateralEpicondyleL",
-                0) == 0;
-  EXPECT_EQ(said, 1) << "once, with the limit it was held to";
+  for (const std::string& w : a->warnings) said += w.rfind(said_as, 0) == 0;
+  EXPECT_EQ(said, 1) << "once, with the limit it was held to: " << said_as;
   EXPECT_EQ(a->held_limit_mm, 12.5);
 }
 

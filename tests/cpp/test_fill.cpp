@@ -5,6 +5,7 @@
 
 #include "gapless/fill.h"
 #include "gapless/gaps.h"
+#include "fill/interpolate.h"
 #include "synthetic.h"
 
 namespace gapless {
@@ -58,6 +59,37 @@ TEST(Linear, ExactOnLinearMotionAndLeavesMeasuredSamples) {
   EXPECT_TRUE(r->gaps[0].filled);
   EXPECT_LT(max_error(t, truth, 0, 10, 30), 1e-9);
   expect_measured_unchanged(gapped, t);
+}
+
+// Border blending removes a model fill's offset at its borders. On a marker
+// accelerating steadily (a parabola, 50 Hz-like steps) a fill that is the
+// truth shifted by a constant comes back as the truth: the step out of the
+// gap is the mean of the fill's last step and the measured one beyond, exact
+// for a constant acceleration. (Stepping along the fill's own slope alone
+// left half the acceleration per frame as an offset, spread over the gap: a
+// quarter of a millimetre per mm/frame^2 here, 20 mm for a foot at 50 Hz.)
+TEST(BlendBorders, AConstantOffsetOnAnAcceleratingMarkerIsRemovedExactly) {
+  Trial truth = synthetic_trial(60, 2);
+  const double acc[3] = {4.0, -2.5, 1.0};  // mm per frame^2
+  for (int f = 0; f < 60; ++f)
+    for (int a = 0; a < 3; ++a) truth.at(f, 0, a) = 100 + 7 * f + 0.5 * acc[a] * f * f;
+  Trial measured = truth;
+  punch(measured, 0, 20, 39);
+  const Gap gap = find_gaps(measured)[0];
+  Trial fill = measured;
+  for (int f = 20; f <= 39; ++f)
+    for (int a = 0; a < 3; ++a) fill.at(f, 0, a) = truth.at(f, 0, a) + 12.0 + a;  // a model's bias
+  blend_borders(measured, fill, gap);
+  EXPECT_LT(max_error(fill, truth, 0, 20, 39), 1e-9);
+  // At the trial's end (one border) the bias decays from the border: gone at it.
+  Trial end = truth;
+  punch(end, 0, 45, 59);
+  const Gap end_gap = find_gaps(end)[0];
+  Trial end_fill = end;
+  for (int f = 45; f <= 59; ++f)
+    for (int a = 0; a < 3; ++a) end_fill.at(f, 0, a) = truth.at(f, 0, a) + 5.0;
+  blend_borders(end, end_fill, end_gap);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(end_fill.at(45, 0, a), truth.at(45, 0, a), 1e-9);
 }
 
 TEST(Spline, ReproducesACubicExactly) {

@@ -142,19 +142,28 @@ void blend_borders(const Trial& src, Trial& dst, const Gap& gap) {
   for (int f = s; f <= e; ++f)
     if (dst.missing(f, m)) return;
   const int frames = static_cast<int>(src.num_frames());
-  // Offset at a border: measured neighbour `b` minus the fill extrapolated
-  // from its edge sample `g` (and the next one inward, `g2`, when it exists).
-  auto offset = [&](int b, int g, int g2, double* out) {
+  // Offset at a border: measured neighbour `b` minus the fill stepped out
+  // from its edge sample `g` by one frame. The step is the mean of the
+  // fill's last one (g from the next sample inward, `g2`) and the measured
+  // one beyond (`b2` to `b`): a step from one side alone misses the motion's
+  // acceleration (half a * dt^2: some 20 mm for a foot at 50 Hz, an offset
+  // that the ramp then spreads over the gap), the mean of the two does not.
+  // From the fill alone where `b2` is not measured. A gap of 1 frame takes
+  // no step (between two measured neighbours it becomes their midpoint).
+  auto offset = [&](int b, int g, int g2, int b2, double* out) {
     if (b < 0 || b >= frames || src.missing(b, m)) return false;
+    const bool outer = len >= 2 && b2 >= 0 && b2 < frames && !src.missing(b2, m);
     for (int a = 0; a < 3; ++a) {
-      const double slope = len >= 2 ? dst.at(g, m, a) - dst.at(g2, m, a) : 0.0;
-      out[a] = src.at(b, m, a) - (dst.at(g, m, a) + slope);
+      const double inner = len >= 2 ? dst.at(g, m, a) - dst.at(g2, m, a) : 0.0;
+      const double step =
+          outer ? 0.5 * (inner + (src.at(b2, m, a) - src.at(b, m, a))) : inner;
+      out[a] = src.at(b, m, a) - (dst.at(g, m, a) + step);
     }
     return true;
   };
   double o0[3], o1[3];
-  const bool has0 = !gap.at_start && offset(s - 1, s, s + 1, o0);
-  const bool has1 = !gap.at_end && offset(e + 1, e, e - 1, o1);
+  const bool has0 = !gap.at_start && offset(s - 1, s, s + 1, s - 2, o0);
+  const bool has1 = !gap.at_end && offset(e + 1, e, e - 1, e + 2, o1);
   if (!has0 && !has1) return;
   const int decay = std::max(
       1, std::min(len, src.rate > 0 ? static_cast<int>(std::lround(kBlendDecaySeconds * src.rate))

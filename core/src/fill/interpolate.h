@@ -30,8 +30,11 @@ constexpr int kSplineKnotsPerSide = 3;
 
 // Border blending (after Tits et al. 2018): a model-based fill (pca, local)
 // is shifted so it joins the measured samples without a step. The offset at
-// each border is the measured neighbour minus the fill extrapolated one frame
-// outward along its own slope; the correction ramps linearly from the start
+// each border is the measured neighbour minus the fill stepped one frame
+// outward, the step being the mean of the fill's last one and the measured
+// one beyond the neighbour (exact for a constant acceleration; the fill's
+// own step alone where that is not measured, none for a 1-frame gap); the
+// correction ramps linearly from the start
 // offset to the end offset across the gap. For a gap touching one end of the
 // trial the single offset decays linearly to 0 over kBlendDecaySeconds (20
 // frames when the rate is unknown), at most the gap. Reads the measured

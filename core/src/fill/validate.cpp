@@ -848,8 +848,10 @@ Thinned thin(const Trial& trial, const std::vector<Gap>& gaps, const std::vector
   const int stride = (frames + most - 1) / most;
   std::vector<char> keep(frames, 0);
   for (int f = 0; f < frames; f += stride) keep[f] = 1;
+  // Each simulated gap with two frames on either side: pca's border blend
+  // (blend_borders) reads the marker's measured step beyond its border.
   for (const Gap& g : plan.sim)
-    for (int f = std::max(0, g.start - 1); f <= std::min(frames - 1, g.end + 1); ++f) keep[f] = 1;
+    for (int f = std::max(0, g.start - 2); f <= std::min(frames - 1, g.end + 2); ++f) keep[f] = 1;
   for (size_t i : real)
     for (int f : {gaps[i].start - 1, gaps[i].start, gaps[i].end + 1})
       if (f >= 0 && f < frames) keep[f] = 1;
