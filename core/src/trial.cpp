@@ -15,7 +15,17 @@ double mm_per_unit(const std::string& units) {
   if (u == "mm") return 1.0;
   if (u == "cm") return 10.0;
   if (u == "m") return 1000.0;
+  if (u == "in" || u == "inch" || u == "inches") return 25.4;
   return 1.0;
+}
+
+bool known_units(const std::string& units) {
+  if (mm_per_unit(units) != 1.0) return true;
+  std::string u;
+  for (char c : units)
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n' && c != '\0')
+      u += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return u == "mm";
 }
 
 void normalize_missing(Trial& trial) {

@@ -363,6 +363,16 @@ TEST(TrialModel, MmPerUnitAndNormalizeMissing) {
   EXPECT_EQ(mm_per_unit("M"), 1000);
   EXPECT_EQ(mm_per_unit("furlong"), 1);
   EXPECT_EQ(mm_per_unit(""), 1);
+  EXPECT_EQ(mm_per_unit("in"), 25.4);
+  EXPECT_EQ(mm_per_unit("Inches"), 25.4);
+  for (const char* u : {"mm", " MM ", "cm", "m", "inch"}) EXPECT_TRUE(known_units(u)) << u;
+  for (const char* u : {"furlong", "", "mmm", "feet"}) EXPECT_FALSE(known_units(u)) << u;
+  // read as mm, and said so
+  const Trial feet = read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n",
+                                         "100\t100\t2\t2\tfeet\t100\t1\t2\n"));
+  EXPECT_EQ(feet.units, "feet");
+  EXPECT_TRUE(has_warning(feet, "units 'feet' not recognised (mm, cm, m, in): read as mm"));
+  EXPECT_FALSE(has_warning(read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n")), "not recognised"));
   Trial t;
   t.markers = {"A", "B"};
   t.frame_numbers = {1};

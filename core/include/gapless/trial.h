@@ -128,8 +128,12 @@ struct Trial {
 };
 #undef GAPLESS_ALWAYS_INLINE
 
-// Millimetres per file unit ("mm" -> 1, "cm" -> 10, "m" -> 1000); 1 when unknown.
+// Millimetres per file unit ("mm" -> 1, "cm" -> 10, "m" -> 1000, "in" ->
+// 25.4; any case, padded); 1 when unknown.
 double mm_per_unit(const std::string& units);
+// Whether mm_per_unit knows `units` (an unknown unit is read as mm, with a
+// warning from read_trial).
+bool known_units(const std::string& units);
 
 // Sets all three coordinates to NaN wherever any one is missing, so the
 // model's "missing" is the same for every axis.

@@ -103,7 +103,24 @@ std::string text_kind(std::string_view text) {
 
 }  // namespace
 
+namespace {
+Result<Trial> read_any(std::string_view bytes, const ReadOptions& options);
+}  // namespace
+
+// Every format: a unit mm_per_unit does not know is read as mm, which the
+// expected errors, the ceiling and the body checks then assume: said once.
 Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options) {
+  Result<Trial> r = read_any(bytes, options);
+  if (r && !known_units(r->units))
+    r->warnings.push_back("units '" + text::quote(r->units) +
+                          "' not recognised (mm, cm, m, in): read as mm, so expected errors "
+                          "and --max-expected-error count its units as millimetres");
+  return r;
+}
+
+namespace {
+
+Result<Trial> read_any(std::string_view bytes, const ReadOptions& options) {
   const std::string empty = reader::empty_message(bytes);
   if (!empty.empty()) return make_error(empty);
   if (looks_utf16(bytes))
@@ -137,6 +154,8 @@ Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options) {
   if (!kind.empty()) return make_error("byte 1: " + kind);
   return read_csv(bytes);
 }
+
+}  // namespace
 
 Result<std::string> write_trial(const Trial& trial) {
   return write_trial_as(trial, trial.source.format);

@@ -21,13 +21,13 @@ NumberFormat::NumberFormat(const Trial& trial)
       exponent_char_(trial.source.exponent_char) {
   // A filled value must be precise enough to be useful even when the file was
   // written coarsely: at least a micrometre, i.e. 3 decimals in mm, 4 in cm,
-  // 6 in m. In e-notation the mantissa gets at least 6 decimals (7 significant
+  // 5 in inches, 6 in m. In e-notation the mantissa gets at least 6 decimals (7 significant
   // digits), which is finer than a micrometre for any marker position.
   if (exponent_) {
     decimals_ = std::max(decimals_, 6);
   } else {
     const double per_unit = mm_per_unit(trial.units);
-    const int minimum = per_unit >= 1000 ? 6 : per_unit >= 10 ? 4 : 3;
+    const int minimum = per_unit >= 1000 ? 6 : per_unit > 10 ? 5 : per_unit >= 10 ? 4 : 3;
     decimals_ = std::max(decimals_, minimum);
   }
   decimals_ = std::min(decimals_, 17);
