@@ -94,6 +94,27 @@ TEST(TrcRead, NumFramesMismatchTrustsRowsWithWarning) {
   EXPECT_LT(t.xyz.capacity(), 100u);  // the header's claim reserved nothing
 }
 
+// Rows the export left out, repeated or reordered: the fills take the rows as
+// evenly spaced frames, so the reader says where the numbering breaks.
+TEST(TrcRead, FrameNumbersThatBreakTheirStepAreWarnedAbout) {
+  const std::string row = "\t0\t1\t2\t3\t4\t5\t6\n";
+  auto rows = [&](std::initializer_list<int> frames) {
+    std::string out;
+    for (int f : frames) out += std::to_string(f) + row;
+    return out;
+  };
+  const std::string values = "100\t100\t5\t2\tmm\t100\t1\t5\n";
+  EXPECT_TRUE(has_warning(read_ok(two_markers(rows({1, 2, 3, 10, 11}), values)),
+                          "frame numbers break their step of 1: frame 10 follows 3;"));
+  EXPECT_TRUE(has_warning(read_ok(two_markers(rows({1, 2, 2, 3, 3}), values)),
+                          "frame 2 follows 2 (and 1 more breaks)"));
+  EXPECT_TRUE(has_warning(read_ok(two_markers(rows({5, 4, 3, 2, 1}), values)),
+                          "frame numbers do not increase: frame 4 follows 5"));
+  // an export of every other frame keeps its own step
+  EXPECT_FALSE(has_warning(read_ok(two_markers(rows({1, 3, 5, 7, 9}), values)), "frame numbers"));
+  EXPECT_FALSE(has_warning(read_ok(two_markers(rows({0, 1, 2, 3, 4}), values)), "frame numbers"));
+}
+
 TEST(TrcRead, CommaSeparated) {
   const std::string text =
       "PathFileType,4,(X/Y/Z),x.trc,,\nDataRate,CameraRate,NumFrames,NumMarkers,Units,"

@@ -2,7 +2,9 @@
 // CSV) and dispatch to the format readers and writers.
 #include "gapless/io.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "reader_util.h"
 #include "text_util.h"
@@ -107,14 +109,47 @@ namespace {
 Result<Trial> read_any(std::string_view bytes, const ReadOptions& options);
 }  // namespace
 
+namespace {
+
+// Frame numbers that do not step as the file's rows usually do (rows left
+// out of the export, repeated, or out of order): every fill takes the rows
+// as evenly spaced frames, so one across such a break does not know the
+// frames between. Said once, with the first break.
+void warn_frame_breaks(Trial& t) {
+  const std::vector<double>& fn = t.frame_numbers;
+  if (fn.size() < 3) return;
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < fn.size(); ++i) steps.push_back(fn[i] - fn[i - 1]);
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double usual = sorted[sorted.size() / 2];
+  std::size_t breaks = 0, first = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    if (!(steps[i] == usual && usual > 0) && !breaks++) first = i + 1;
+  if (!breaks) return;
+  t.warnings.push_back(
+      (usual > 0 ? "frame numbers break their step of " + text::format_shortest(usual)
+                 : std::string("frame numbers do not increase")) +
+      ": frame " + text::format_shortest(fn[first]) + " follows " +
+      text::format_shortest(fn[first - 1]) +
+      (breaks > 1 ? " (and " + std::to_string(breaks - 1) + " more breaks)" : std::string()) +
+      "; the rows are taken as evenly spaced frames, so a fill across a break does not know "
+      "what happened between");
+}
+
+}  // namespace
+
 // Every format: a unit mm_per_unit does not know is read as mm, which the
 // expected errors, the ceiling and the body checks then assume: said once.
+// And frame numbers that break their step (warn_frame_breaks).
 Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options) {
   Result<Trial> r = read_any(bytes, options);
-  if (r && !known_units(r->units))
+  if (!r) return r;
+  if (!known_units(r->units))
     r->warnings.push_back("units '" + text::quote(r->units) +
                           "' not recognised (mm, cm, m, in): read as mm, so expected errors "
                           "and --max-expected-error count its units as millimetres");
+  warn_frame_breaks(*r);
   return r;
 }
 
