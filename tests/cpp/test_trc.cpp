@@ -266,6 +266,13 @@ TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\tinf\n")),
             "line 7, column 8: 'inf' is infinite; a marker coordinate must be a finite number or a "
             "missing value");
+  for (const char* out_of_range : {"1e-400", "-2.5E+999"})
+    EXPECT_EQ(error_of(two_markers(std::string("1\t0\t1\t2\t3\t4\t5\t") + out_of_range + "\n")),
+              std::string("line 7, column 8: '") + out_of_range +
+                  "' is out of the range of a double (its exponent is too large or too small for "
+                  "any coordinate)");
+  EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t1e\n")),
+            "line 7, column 8: '1e' is not a number");
 }
 
 TEST(TrcErrors, RaggedMemoryBombIsRefused) {

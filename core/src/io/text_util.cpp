@@ -223,11 +223,38 @@ std::string cell_error(std::size_t line, std::size_t column, std::string_view ce
          quote(cell) + "' " + std::string(problem);
 }
 
+namespace {
+
+// A number by its spelling ([+-] digits [. digits] [e [+-] digits]), which
+// did not parse: its exponent leaves the range of a double (1e-400, 1e400).
+bool number_spelling(std::string_view s) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  }
+  if (!digits || i == s.size() || (s[i] != 'e' && s[i] != 'E')) return false;
+  ++i;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  const std::size_t exponent = i;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+  return i == s.size() && i > exponent;
+}
+
+}  // namespace
+
 std::string coordinate_error(std::size_t line, std::size_t column, std::string_view cell) {
   if (is_infinity_text(trim(cell)))
     return cell_error(line, column, trim(cell),
                       "is infinite; a marker coordinate must be a finite number or a missing "
                       "value");
+  if (number_spelling(trim(cell)))
+    return cell_error(line, column, trim(cell),
+                      "is out of the range of a double (its exponent is too large or too "
+                      "small for any coordinate)");
   return cell_error(line, column, cell);
 }
 
