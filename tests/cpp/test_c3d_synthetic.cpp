@@ -364,6 +364,27 @@ TEST(C3dErrors, MalformedInputNamesSectionAndByte) {
   expect_error(b, "parameter 'POINT:USED' has data type 3");
 }
 
+// A record whose link points past the parameter section ends the list: the
+// parameters after it are not read, and the reader says so (it was silent;
+// the only sign was a later "no POINT:UNITS").
+TEST(C3dRead, ARecordPointingPastTheSectionIsWarnedAbout) {
+  std::string b = testing::build_c3d(small_spec(84, true));
+  Result<Trial> fine = read_trial(b);
+  ASSERT_TRUE(fine.ok()) << fine.error();
+  for (const std::string& w : fine->warnings) EXPECT_EQ(w.find("points past"), std::string::npos) << w;
+  const std::size_t name = b.find("LABELS", 512);
+  ASSERT_NE(name, std::string::npos);
+  testing::put16(b, name + 6, 30000, 84);  // its link word
+  Result<Trial> t = read_trial(b);
+  ASSERT_TRUE(t.ok()) << t.error();
+  bool said = false;
+  for (const std::string& w : t->warnings)
+    said |= w.find("parameter 'POINT:LABELS' points past the section's end (offset 30000") !=
+                std::string::npos &&
+            w.find("any parameters after it are not read") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(C3dErrors, AnAnalogUsedThatIsNoChannelCountIsNotUsed) {
   // ANALOG:USED as a negative count (a fuzzer's find: it was multiplied out
   // into an unsigned sample count, undefined behaviour, and garbage in the

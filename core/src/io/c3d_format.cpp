@@ -185,6 +185,10 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
       return make_error(at(link) + label + " points backwards to the next record (offset " +
                         std::to_string(next) + ")");
     pos = link + static_cast<std::size_t>(next);
+    if (pos > end)
+      out.warnings.push_back(at(link) + label + " points past the section's end (offset " +
+                             std::to_string(next) + ", to byte " + std::to_string(pos + 1) +
+                             "); any parameters after it are not read");
   }
   // Groups may follow their parameters, so names are resolved at the end.
   for (std::size_t i = 0; i < out.list.size(); ++i) out.list[i].group = group_names[group_ids[i]];

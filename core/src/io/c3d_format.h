@@ -68,6 +68,9 @@ struct Record {
 struct Parameters {
   std::vector<Parameter> list;
   std::vector<Record> records;  // every group and parameter record, in order
+  // What was read but looks wrong (a record pointing past the section's end,
+  // so the list ends there): for the reader's warnings.
+  std::vector<std::string> warnings;
   const Parameter* find(std::string_view group, std::string_view name) const;
 };
 

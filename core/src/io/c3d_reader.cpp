@@ -168,6 +168,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
   const Parameters& params = *parsed;
   Trial trial;
   std::vector<std::string>& warnings = trial.warnings;
+  warnings = params.warnings;
   auto value = [&](const Parameter* p) { return c3d::number(bytes, *p, 0, codec, true); };
   if (const c3d::FilledGroup filled = c3d::read_filled_group(bytes, params, codec); filled.present)
     warnings.push_back(
