@@ -199,6 +199,19 @@ std::string octal_mode(mode_t mode) {
   return buf;
 }
 
+// A symlink that another user planted in a shared folder (sticky and
+// world-writable, as /tmp), owned neither by the caller nor by the folder's
+// owner: the kernel's protected_symlinks rule does not let a process
+// follow it, and the CLI, which follows links itself to replace their
+// target, does not either.
+bool untrusted_link(const std::string& path) {
+  struct stat lst {}, dir {};
+  if (::lstat(path.c_str(), &lst) != 0 || !S_ISLNK(lst.st_mode)) return false;
+  if (::stat(folder_of(path).c_str(), &dir) != 0) return false;
+  const bool shared = (dir.st_mode & S_ISVTX) && (dir.st_mode & S_IWOTH);
+  return shared && lst.st_uid != ::geteuid() && lst.st_uid != dir.st_uid;
+}
+
 // The file a symlink that points to nothing yet names (its last link's
 // target, relative to that link's folder); "" where `path` is not such a
 // link. `loop`: the links go round (ELOOP).
@@ -216,6 +229,10 @@ std::string dangling_target(const std::string& path, bool* loop) {
     char buf[PATH_MAX];
     const ssize_t n = ::readlink(at.c_str(), buf, sizeof buf - 1);
     if (n < 0) return at;  // no longer a link: the file to create
+    if (untrusted_link(at)) {
+      *loop = true;  // not followed
+      return "";
+    }
     std::string next(buf, static_cast<std::size_t>(n));
     if (next.empty()) return "";
     if (next[0] != '/') next = folder_of(at) + "/" + next;
@@ -260,8 +277,15 @@ bool write_output(const std::string& path, const std::string& data, std::string*
   const bool exists = ::stat(path.c_str(), &st) == 0;
   bool loop = false;
   const std::string dangling = exists ? "" : dangling_target(path, &loop);
+  if (untrusted_link(path)) {
+    *error = path +
+             ": is a symlink that another user owns in a shared folder; not followed (as the "
+             "kernel's protected_symlinks rule would not)";
+    return false;
+  }
   if (loop) {
-    *error = path + ": is a symlink loop; name an output file";
+    *error = path + ": is a symlink loop (or a chain through another user's link in a shared "
+                    "folder); name an output file";
     return false;
   }
   if (exists && (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode))) {

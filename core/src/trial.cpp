@@ -4,29 +4,40 @@
 
 namespace gapless {
 
-double mm_per_unit(const std::string& units) {
+namespace {
+
+// Millimetres per unit, 0 when unknown: trimmed, compared without case and
+// without building a string (the wasm budget).
+double unit_scale(const std::string& units) {
   std::size_t begin = 0, end = units.size();
   auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; };
   while (begin < end && space(units[begin])) ++begin;
   while (end > begin && space(units[end - 1])) --end;
-  std::string u;
-  for (std::size_t i = begin; i < end; ++i)
-    u += static_cast<char>(units[i] >= 'A' && units[i] <= 'Z' ? units[i] - 'A' + 'a' : units[i]);
-  if (u == "mm") return 1.0;
-  if (u == "cm") return 10.0;
-  if (u == "m") return 1000.0;
-  if (u == "in" || u == "inch" || u == "inches") return 25.4;
-  return 1.0;
+  auto is = [&](const char* name) {
+    std::size_t i = begin;
+    for (; *name && i < end; ++name, ++i) {
+      const char c = units[i] >= 'A' && units[i] <= 'Z' ? char(units[i] - 'A' + 'a') : units[i];
+      if (c != *name) return false;
+    }
+    return !*name && i == end;
+  };
+  if (is("mm") || is("millimeter") || is("millimeters") || is("millimetre") || is("millimetres"))
+    return 1.0;
+  if (is("cm") || is("centimeter") || is("centimeters") || is("centimetre") || is("centimetres"))
+    return 10.0;
+  if (is("m") || is("meter") || is("meters") || is("metre") || is("metres")) return 1000.0;
+  if (is("in") || is("inch") || is("inches")) return 25.4;
+  return 0.0;
 }
 
-bool known_units(const std::string& units) {
-  if (mm_per_unit(units) != 1.0) return true;
-  std::string u;
-  for (char c : units)
-    if (c != ' ' && c != '\t' && c != '\r' && c != '\n' && c != '\0')
-      u += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-  return u == "mm";
+}  // namespace
+
+double mm_per_unit(const std::string& units) {
+  const double scale = unit_scale(units);
+  return scale > 0 ? scale : 1.0;
 }
+
+bool known_units(const std::string& units) { return unit_scale(units) > 0; }
 
 void normalize_missing(Trial& trial) {
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -148,6 +148,37 @@ TEST_F(Cli, ADanglingSymlinkOutputCreatesItsTargetAndKeepsTheLink) {
   EXPECT_TRUE(fs::is_symlink(tmp_ + "/loop-a"));
 }
 
+// A link another user planted in a shared folder (sticky, world-writable, as
+// /tmp) is not followed: the kernel's protected_symlinks would not let the
+// CLI open through it, and the CLI, which resolves links itself, must not
+// either. Needs root, to give the link to another user.
+TEST_F(Cli, ALinkAnotherUserPlantedInASharedFolderIsNotFollowed) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root (chown of the planted link)";
+  const std::string in = gapped_trc(), shared = tmp_ + "/shared";
+  fs::create_directory(shared);
+  ::chmod(shared.c_str(), 01777);
+  const std::string victim = tmp_ + "/victim.txt", link = shared + "/out.trc";
+  write("victim.txt", "precious");
+  for (const std::string& target : {victim, tmp_ + "/not-there-yet.trc"}) {
+    fs::remove(link);
+    fs::create_symlink(target, link);
+    ASSERT_EQ(::lchown(link.c_str(), 12345, 12345), 0);
+    CliRun r = run_cli("fill " + in + " -o " + link);
+    EXPECT_NE(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("is a symlink that another user owns in a shared folder; not followed"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(read_file(victim), "precious");
+    EXPECT_FALSE(fs::exists(tmp_ + "/not-there-yet.trc"));
+    EXPECT_TRUE(fs::is_symlink(link));
+  }
+  // the caller's own link there is followed
+  fs::remove(link);
+  fs::create_symlink(tmp_ + "/mine.trc", link);
+  EXPECT_EQ(run_cli("fill " + in + " -o " + link).code, 0);
+  EXPECT_TRUE(read_trial(read_file(tmp_ + "/mine.trc")).ok());
+}
+
 // An output whose every write permission was taken away is not replaced,
 // even by root (who would not be asked), directly or through a link.
 TEST_F(Cli, AWriteProtectedOutputIsNotReplaced) {

@@ -92,6 +92,52 @@ TEST(BlendBorders, AConstantOffsetOnAnAcceleratingMarkerIsRemovedExactly) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(end_fill.at(45, 0, a), truth.at(45, 0, a), 1e-9);
 }
 
+// What the blend reads beyond a border must be a measurement of this trial:
+// not a neighbouring gap's fill from the same pass (a pass fills every gap
+// into the trial it reads), not the first frame of a training trial joined
+// after it (--train). Either way the result must not depend on that frame.
+TEST(BlendBorders, ReadsNoFillOfAnotherGapAndNoFrameOfAnotherTrial) {
+  Trial truth = synthetic_trial(60, 2);
+  for (int f = 0; f < 60; ++f)
+    for (int a = 0; a < 3; ++a) truth.at(f, 0, a) = 100 + 7 * f + 1.5 * f * f;
+  // Two gaps of marker 0, one measured frame (21) between them; both filled.
+  Trial measured = truth;
+  punch(measured, 0, 10, 20);
+  punch(measured, 0, 22, 30);
+  const std::vector<Gap> gaps = find_gaps(measured);
+  ASSERT_EQ(gaps.size(), 2u);
+  auto filled_with = [&](double error_at_20) {
+    Trial t = measured;
+    for (int f : {10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 22, 23, 24, 25, 26, 27, 28, 29, 30})
+      for (int a = 0; a < 3; ++a) t.at(f, 0, a) = truth.at(f, 0, a) + 3.0;
+    for (int a = 0; a < 3; ++a) t.at(20, 0, a) += error_at_20;
+    blend_borders(t, t, gaps[1], blend_bounds(gaps, 1, {}));
+    return t;
+  };
+  const Trial a = filled_with(0), b = filled_with(50);
+  for (int f = 22; f <= 30; ++f)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.at(f, 0, k), b.at(f, 0, k)) << f;
+  // Two trials joined at frame 40 (a training trial after the target): a gap
+  // ending at 38 has its measured neighbour at 39, the target's last frame;
+  // frame 40 belongs to the other trial, wherever it lies.
+  Trial joined = truth;
+  punch(joined, 0, 30, 38);
+  const std::vector<Gap> jg = find_gaps(joined);
+  ASSERT_EQ(jg.size(), 1u);
+  auto blended = [&](double frame40_x) {
+    Trial src = joined;
+    src.at(40, 0, 0) = frame40_x;
+    Trial t = src;
+    for (int f = 30; f <= 38; ++f)
+      for (int k = 0; k < 3; ++k) t.at(f, 0, k) = truth.at(f, 0, k) + 3.0;
+    blend_borders(src, t, jg[0], blend_bounds(jg, 0, {0, 40}));
+    return t;
+  };
+  const Trial c = blended(truth.at(40, 0, 0)), d = blended(2000.0);
+  for (int f = 30; f <= 38; ++f)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c.at(f, 0, k), d.at(f, 0, k)) << f;
+}
+
 TEST(Spline, ReproducesACubicExactly) {
   Trial t = synthetic_trial(80, 2);
   for (int f = 0; f < 80; ++f)

@@ -164,7 +164,7 @@ std::vector<Case> corpus() {
       {"csv absurdly long number",
        "1,2," + repeat("9", 2000000) + "\n1,2,3\n",
        true,
-       {"line 1, column 3", "...' is not a number"}},
+       {"line 1, column 3", "...' is out of the range of a double"}},
       // Vicon Nexus CSV.
       {"vicon no Trajectories",
        "Devices\n1000\n,,FP1\n",

@@ -107,12 +107,16 @@ TEST(TrcRead, FrameNumbersThatBreakTheirStepAreWarnedAbout) {
   EXPECT_TRUE(has_warning(read_ok(two_markers(rows({1, 2, 3, 10, 11}), values)),
                           "frame numbers break their step of 1: frame 10 follows 3;"));
   EXPECT_TRUE(has_warning(read_ok(two_markers(rows({1, 2, 2, 3, 3}), values)),
-                          "frame 2 follows 2 (and 1 more breaks)"));
+                          "frame 2 follows 2 (and 1 more break);"));
   EXPECT_TRUE(has_warning(read_ok(two_markers(rows({5, 4, 3, 2, 1}), values)),
                           "frame numbers do not increase: frame 4 follows 5"));
   // an export of every other frame keeps its own step
   EXPECT_FALSE(has_warning(read_ok(two_markers(rows({1, 3, 5, 7, 9}), values)), "frame numbers"));
   EXPECT_FALSE(has_warning(read_ok(two_markers(rows({0, 1, 2, 3, 4}), values)), "frame numbers"));
+  // steps of 0.1 do not add up exactly, and are no break
+  std::string tenths;
+  for (const char* f : {"1.1", "1.2", "1.3", "1.4", "1.5"}) tenths += std::string(f) + row;
+  EXPECT_FALSE(has_warning(read_ok(two_markers(tenths, values)), "frame numbers"));
 }
 
 TEST(TrcRead, CommaSeparated) {
@@ -266,11 +270,14 @@ TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\tinf\n")),
             "line 7, column 8: 'inf' is infinite; a marker coordinate must be a finite number or a "
             "missing value");
-  for (const char* out_of_range : {"1e-400", "-2.5E+999"})
-    EXPECT_EQ(error_of(two_markers(std::string("1\t0\t1\t2\t3\t4\t5\t") + out_of_range + "\n")),
-              std::string("line 7, column 8: '") + out_of_range +
-                  "' is out of the range of a double (its exponent is too large or too small for "
-                  "any coordinate)");
+  for (const std::string out_of_range : {std::string("1e-400"), std::string("-2.5E+999")})
+    EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t" + out_of_range + "\n")),
+              "line 7, column 8: '" + out_of_range +
+                  "' is out of the range of a double (too large or too small for any "
+                  "coordinate)");
+  EXPECT_NE(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t" + std::string(400, '9') + "\n"))
+                .find("' is out of the range of a double"),
+            std::string::npos);
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\t1e\n")),
             "line 7, column 8: '1e' is not a number");
 }
@@ -394,7 +401,16 @@ TEST(TrialModel, MmPerUnitAndNormalizeMissing) {
   EXPECT_EQ(mm_per_unit("in"), 25.4);
   EXPECT_EQ(mm_per_unit("Inches"), 25.4);
   for (const char* u : {"mm", " MM ", "cm", "m", "inch"}) EXPECT_TRUE(known_units(u)) << u;
-  for (const char* u : {"furlong", "", "mmm", "feet"}) EXPECT_FALSE(known_units(u)) << u;
+  for (const char* u : {"furlong", "", "mmm", "feet", "m m"}) EXPECT_FALSE(known_units(u)) << u;
+  // the page's table (web/src/shared/geometry.js; the same list in io-options.test.js)
+  for (const auto& [u, mm] : std::vector<std::pair<const char*, double>>{{" Metres ", 1000},
+                                                                         {"meters", 1000},
+                                                                         {"METER", 1000},
+                                                                         {"Centimetres", 10},
+                                                                         {"in", 25.4},
+                                                                         {"Inches", 25.4},
+                                                                         {"millimeter", 1}})
+    EXPECT_EQ(mm_per_unit(u), mm) << u;
   // read as mm, and said so
   const Trial feet = read_ok(two_markers("1\t0\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\t4\t5\t6\n",
                                          "100\t100\t2\t2\tfeet\t100\t1\t2\n"));

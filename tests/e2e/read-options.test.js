@@ -49,7 +49,8 @@ describe('0, 0, 0 is a gap (e2e)', () => {
       expect(download.suggestedFilename()).toBe('zeros_filled.trc');
       const downloaded = readFileSync(await download.path(), 'utf8');
       expect(downloaded).not.toBe(ZEROS);
-      if (cli) {
+      if (!cli) console.warn('e2e read options: SKIPPING the byte comparison with the CLI (no native CLI)');
+      else {
         const input = join(work, 'zeros.trc');
         writeFileSync(input, ZEROS);
         expect(downloaded).toBe(cliFill(cli, input, ['--method', 'linear', '--zeros-missing']).text);

@@ -457,6 +457,18 @@ describe('geometry', () => {
     expect(mmPerUnit('m')).toBe(1000);
     expect(mmPerUnit('mm')).toBe(1);
     expect(mmPerUnit('cm')).toBe(10);
+    // the core's table (core/src/trial.cpp; the same list in test_trc.cpp)
+    const table = {
+      ' Metres ': 1000,
+      meters: 1000,
+      METER: 1000,
+      Centimetres: 10,
+      in: 25.4,
+      Inches: 25.4,
+      millimeter: 1,
+    };
+    for (const [u, mm] of Object.entries(table)) expect(mmPerUnit(u), u).toBe(mm);
+    for (const u of ['furlong', '', 'mmm', 'm m', 'constructor', 'toString']) expect(mmPerUnit(u), u).toBe(1);
     const b = robustBounds(new Float64Array([NaN, NaN, NaN, 1, 2, 3, 4, 5, 6]));
     expect(b.min).toEqual([1, 2, 3]);
     expect(b.max).toEqual([4, 5, 6]);

@@ -129,7 +129,9 @@ struct Trial {
 #undef GAPLESS_ALWAYS_INLINE
 
 // Millimetres per file unit ("mm" -> 1, "cm" -> 10, "m" -> 1000, "in" ->
-// 25.4; any case, padded); 1 when unknown.
+// 25.4, and those spelt out: "metres", "meters", "inch"...; any case,
+// padded); 1 when unknown. web/src/shared/geometry.js mmPerUnit is the same
+// table.
 double mm_per_unit(const std::string& units);
 // Whether mm_per_unit knows `units` (an unknown unit is read as mm, with a
 // warning from read_trial).

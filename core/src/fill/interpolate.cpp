@@ -137,7 +137,28 @@ std::string fill_spline(const Trial& t, Trial& dst, const Gap& gap,
   return "";
 }
 
-void blend_borders(const Trial& src, Trial& dst, const Gap& gap) {
+BlendBounds blend_bounds(const std::vector<Gap>& gaps, std::size_t i,
+                         const std::vector<int>& trial_starts) {
+  const Gap& g = gaps[i];
+  BlendBounds b;
+  for (std::size_t k = i; k-- > 0 && gaps[k].marker == g.marker;)
+    if (gaps[k].end < g.start) {
+      b.lo = gaps[k].end + 1;
+      break;
+    }
+  for (std::size_t k = i + 1; k < gaps.size() && gaps[k].marker == g.marker; ++k)
+    if (gaps[k].start > g.end) {
+      b.hi = gaps[k].start - 1;
+      break;
+    }
+  for (int s : trial_starts) {
+    if (s <= g.start) b.lo = std::max(b.lo, s);
+    if (s > g.end) b.hi = std::min(b.hi, s - 1);
+  }
+  return b;
+}
+
+void blend_borders(const Trial& src, Trial& dst, const Gap& gap, BlendBounds bounds) {
   const int m = gap.marker, s = gap.start, e = gap.end, len = gap.length();
   for (int f = s; f <= e; ++f)
     if (dst.missing(f, m)) return;
@@ -150,9 +171,12 @@ void blend_borders(const Trial& src, Trial& dst, const Gap& gap) {
   // that the ramp then spreads over the gap), the mean of the two does not.
   // From the fill alone where `b2` is not measured. A gap of 1 frame takes
   // no step (between two measured neighbours it becomes their midpoint).
+  auto measured = [&](int f) {
+    return f >= bounds.lo && f <= bounds.hi && f >= 0 && f < frames && !src.missing(f, m);
+  };
   auto offset = [&](int b, int g, int g2, int b2, double* out) {
-    if (b < 0 || b >= frames || src.missing(b, m)) return false;
-    const bool outer = len >= 2 && b2 >= 0 && b2 < frames && !src.missing(b2, m);
+    if (!measured(b)) return false;
+    const bool outer = len >= 2 && measured(b2);
     for (int a = 0; a < 3; ++a) {
       const double inner = len >= 2 ? dst.at(g, m, a) - dst.at(g2, m, a) : 0.0;
       const double step =

@@ -1,7 +1,10 @@
 // Interpolating fills (internal to fill.cpp): linear and cubic spline.
 #pragma once
 
+#include <cstddef>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "gapless/fill.h"
 
@@ -40,7 +43,20 @@ constexpr int kSplineKnotsPerSide = 3;
 // frames when the rate is unknown), at most the gap. Reads the measured
 // neighbours from `measured`, adjusts the gap's samples in `dst` (which may
 // be `measured`). Does nothing to a gap that is not filled in `dst`.
-void blend_borders(const Trial& measured, Trial& dst, const Gap& gap);
+//
+// `bounds`: the frames it may read as measured around the gap. A pass that
+// fills several gaps into the trial it reads (pca in auto and blend, local)
+// must not take a neighbouring gap's fill for a measurement, nor read a
+// frame of another trial joined to this one (--train): blend_bounds.
+struct BlendBounds {
+  int lo = 0, hi = std::numeric_limits<int>::max();
+};
+void blend_borders(const Trial& measured, Trial& dst, const Gap& gap, BlendBounds bounds = {});
+// The bounds for gaps[i] among `gaps` (sorted by marker, then start: the
+// other gaps filled in the same pass) and the trials joined at
+// `trial_starts`.
+BlendBounds blend_bounds(const std::vector<Gap>& gaps, std::size_t i,
+                         const std::vector<int>& trial_starts);
 
 constexpr double kBlendDecaySeconds = 0.2;
 

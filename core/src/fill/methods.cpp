@@ -92,7 +92,7 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
     if (opt.blend && run.pca_blended)
       for (size_t i = 0; i < gaps.size(); ++i) {
         if (i % 256 == 0) heartbeat();
-        if (out[i].empty()) blend_borders(dst, dst, gaps[i]);
+        if (out[i].empty()) blend_borders(dst, dst, gaps[i], blend_bounds(gaps, i, opt.trial_starts));
       }
     return out;
   }
@@ -128,7 +128,7 @@ std::vector<std::string> apply_method(Method method, const Trial& src, Trial& ds
                      run.progress ? *run.progress : ProgressFn());
     if (opt.blend)
       for (size_t i = 0; i < gaps.size(); ++i)
-        if (out[i].empty()) blend_borders(src, dst, gaps[i]);
+        if (out[i].empty()) blend_borders(src, dst, gaps[i], blend_bounds(gaps, i, opt.trial_starts));
     return out;
   }
   for (size_t i = 0; i < gaps.size(); ++i) {

@@ -725,7 +725,7 @@ class MarkerSims {
       const std::vector<std::string> why = fill_local(w_, w_, sims, opt_, stats_, allowed);
       if (opt_.blend)
         for (size_t j = 0; j < sims.size(); ++j)
-          if (why[j].empty()) blend_borders(w_, w_, sims[j]);
+          if (why[j].empty()) blend_borders(w_, w_, sims[j], blend_bounds(sims, j, opt_.trial_starts));
     }
   }
 

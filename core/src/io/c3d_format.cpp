@@ -121,6 +121,15 @@ const Parameter* Parameters::find(std::string_view group, std::string_view name)
   return nullptr;
 }
 
+namespace {
+GAPLESS_COLD void past_the_end(Parameters* out, std::size_t link, const std::string& label,
+                               int next, std::size_t pos) {
+  out->warnings.push_back(at(link) + label + " points past the section's end (offset " +
+                          std::to_string(next) + ", to byte " + std::to_string(pos + 1) +
+                          "); any parameters after it are not read");
+}
+}  // namespace
+
 Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, std::size_t end,
                                     const Codec& codec) {
   std::string group_names[129];  // by |id|; a signed byte reaches 128
@@ -185,10 +194,7 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
       return make_error(at(link) + label + " points backwards to the next record (offset " +
                         std::to_string(next) + ")");
     pos = link + static_cast<std::size_t>(next);
-    if (pos > end)
-      out.warnings.push_back(at(link) + label + " points past the section's end (offset " +
-                             std::to_string(next) + ", to byte " + std::to_string(pos + 1) +
-                             "); any parameters after it are not read");
+    if (pos + 2 > end && pos != end) past_the_end(&out, link, label, next, pos);
   }
   // Groups may follow their parameters, so names are resolved at the end.
   for (std::size_t i = 0; i < out.list.size(); ++i) out.list[i].group = group_names[group_ids[i]];

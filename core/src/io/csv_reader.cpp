@@ -45,12 +45,12 @@ char detect_delimiter(const std::vector<std::string_view>& lines) {
 Result<Trial> read_csv(std::string_view bytes) {
   const std::string empty = reader::empty_message(bytes);
   if (!empty.empty()) return make_error(empty);
-  const text::Lines split = text::split_lines(bytes);
+  text::Lines split = text::split_lines(bytes);
   // A byte-order mark (Excel's "CSV UTF-8") is not part of the first cell:
   // the layout, the rows and the stored lines go without it (SourceInfo::bom).
-  std::vector<std::string_view> lines = split.lines;
-  const bool bom = !lines.empty() && lines[0].substr(0, 3) == "\xEF\xBB\xBF";
-  if (bom) lines[0].remove_prefix(3);
+  const bool bom = !split.lines.empty() && split.lines[0].substr(0, 3) == "\xEF\xBB\xBF";
+  if (bom) split.lines[0].remove_prefix(3);
+  const std::vector<std::string_view>& lines = split.lines;
   const char delimiter = detect_delimiter(lines);
 
   Result<csv::Layout> found = csv::find_layout(lines, delimiter);

@@ -3,6 +3,7 @@
 #include "gapless/io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -115,26 +116,49 @@ namespace {
 // out of the export, repeated, or out of order): every fill takes the rows
 // as evenly spaced frames, so one across such a break does not know the
 // frames between. Said once, with the first break.
-void warn_frame_breaks(Trial& t) {
+GAPLESS_COLD void say_frame_breaks(Trial& t, double usual, std::size_t first,
+                                   std::size_t breaks) {
   const std::vector<double>& fn = t.frame_numbers;
-  if (fn.size() < 3) return;
-  std::vector<double> steps;
-  for (std::size_t i = 1; i < fn.size(); ++i) steps.push_back(fn[i] - fn[i - 1]);
-  std::vector<double> sorted = steps;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double usual = sorted[sorted.size() / 2];
-  std::size_t breaks = 0, first = 0;
-  for (std::size_t i = 0; i < steps.size(); ++i)
-    if (!(steps[i] == usual && usual > 0) && !breaks++) first = i + 1;
-  if (!breaks) return;
   t.warnings.push_back(
-      (usual > 0 ? "frame numbers break their step of " + text::format_shortest(usual)
+      (usual > 0 ? "frame numbers break their step of " +
+                       text::format_shortest(std::round(usual * 1e9) / 1e9)
                  : std::string("frame numbers do not increase")) +
       ": frame " + text::format_shortest(fn[first]) + " follows " +
       text::format_shortest(fn[first - 1]) +
-      (breaks > 1 ? " (and " + std::to_string(breaks - 1) + " more breaks)" : std::string()) +
+      (breaks > 2 ? " (and " + std::to_string(breaks - 1) + " more breaks)"
+       : breaks == 2 ? std::string(" (and 1 more break)")
+                     : std::string()) +
       "; the rows are taken as evenly spaced frames, so a fill across a break does not know "
       "what happened between");
+}
+
+// The usual step is the majority vote over the steps (Boyer-Moore: one pass,
+// no copy of a 120 000-frame column); with no majority any break is one.
+void warn_frame_breaks(Trial& t) {
+  const std::vector<double>& fn = t.frame_numbers;
+  if (fn.size() < 3) return;
+  // Steps equal to a part in 10^9 (frame numbers of 0.1 steps do not add up
+  // exactly).
+  auto same = [](double a, double b) {
+    return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b));
+  };
+  double usual = 0;
+  std::size_t votes = 0;
+  for (std::size_t i = 1; i < fn.size(); ++i) {
+    const double step = fn[i] - fn[i - 1];
+    if (votes == 0) usual = step, votes = 1;
+    else votes += same(step, usual) ? 1 : std::size_t(-1);
+  }
+  std::size_t breaks = 0, first = 0;
+  for (std::size_t i = 1; i < fn.size(); ++i)
+    if (!(same(fn[i] - fn[i - 1], usual) && usual > 0) && !breaks++) first = i;
+  if (breaks) say_frame_breaks(t, usual, first, breaks);
+}
+
+GAPLESS_COLD void say_unknown_units(Trial& t) {
+  t.warnings.push_back("units '" + text::quote(t.units) +
+                       "' not recognised (mm, cm, m, in): read as mm, so expected errors "
+                       "and --max-expected-error count its units as millimetres");
 }
 
 }  // namespace
@@ -145,10 +169,7 @@ void warn_frame_breaks(Trial& t) {
 Result<Trial> read_trial(std::string_view bytes, const ReadOptions& options) {
   Result<Trial> r = read_any(bytes, options);
   if (!r) return r;
-  if (!known_units(r->units))
-    r->warnings.push_back("units '" + text::quote(r->units) +
-                          "' not recognised (mm, cm, m, in): read as mm, so expected errors "
-                          "and --max-expected-error count its units as millimetres");
+  if (!known_units(r->units)) say_unknown_units(*r);
   warn_frame_breaks(*r);
   return r;
 }

@@ -226,7 +226,7 @@ std::string cell_error(std::size_t line, std::size_t column, std::string_view ce
 namespace {
 
 // A number by its spelling ([+-] digits [. digits] [e [+-] digits]), which
-// did not parse: its exponent leaves the range of a double (1e-400, 1e400).
+// did not parse: it leaves the range of a double (1e-400, 1e400, 400 digits).
 bool number_spelling(std::string_view s) {
   std::size_t i = 0;
   if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
@@ -236,7 +236,9 @@ bool number_spelling(std::string_view s) {
     ++i;
     while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
   }
-  if (!digits || i == s.size() || (s[i] != 'e' && s[i] != 'E')) return false;
+  if (!digits) return false;
+  if (i == s.size()) return true;
+  if (s[i] != 'e' && s[i] != 'E') return false;
   ++i;
   if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
   const std::size_t exponent = i;
@@ -246,15 +248,16 @@ bool number_spelling(std::string_view s) {
 
 }  // namespace
 
-std::string coordinate_error(std::size_t line, std::size_t column, std::string_view cell) {
+GAPLESS_COLD std::string coordinate_error(std::size_t line, std::size_t column,
+                                          std::string_view cell) {
   if (is_infinity_text(trim(cell)))
     return cell_error(line, column, trim(cell),
                       "is infinite; a marker coordinate must be a finite number or a missing "
                       "value");
   if (number_spelling(trim(cell)))
     return cell_error(line, column, trim(cell),
-                      "is out of the range of a double (its exponent is too large or too "
-                      "small for any coordinate)");
+                      "is out of the range of a double (too large or too small for any "
+                      "coordinate)");
   return cell_error(line, column, cell);
 }
 

@@ -12,6 +12,15 @@
 
 #include "format_number.h"
 
+// A function on a path that runs only for odd input (a warning, an error
+// message): optimised for size in the wasm build (its 600 KiB budget) and
+// kept out of line. GCC (the native build) gets it as a plain function.
+#if defined(__clang__)
+#define GAPLESS_COLD __attribute__((cold, minsize, noinline))
+#else
+#define GAPLESS_COLD
+#endif
+
 namespace gapless::text {
 
 // The file's lines without their line endings. A final line ending does not

@@ -1,14 +1,33 @@
 // Scene geometry decisions made from the data alone: which axis is vertical
 // and how big the capture volume is. Pure functions, tested in Vitest.
 
-// Millimetres per file unit (as core/trial.h's mm_per_unit).
+// Millimetres per file unit (as core/trial.cpp's mm_per_unit: the same
+// table; 1 when unknown).
+const UNITS = {
+  mm: 1,
+  millimeter: 1,
+  millimeters: 1,
+  millimetre: 1,
+  millimetres: 1,
+  cm: 10,
+  centimeter: 10,
+  centimeters: 10,
+  centimetre: 10,
+  centimetres: 10,
+  m: 1000,
+  meter: 1000,
+  meters: 1000,
+  metre: 1000,
+  metres: 1000,
+  in: 25.4,
+  inch: 25.4,
+  inches: 25.4,
+};
 export function mmPerUnit(units) {
   const u = String(units || '')
-    .trim()
+    .replace(/^[\s\0]+|[\s\0]+$/g, '')
     .toLowerCase();
-  if (u === 'm' || u === 'meters' || u === 'metres') return 1000;
-  if (u === 'cm') return 10;
-  return 1;
+  return Object.hasOwn(UNITS, u) ? UNITS[u] : 1;
 }
 
 function median(values) {
