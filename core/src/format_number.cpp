@@ -105,6 +105,27 @@ double read_back(const std::string& s) {
   return v;
 }
 
+}  // namespace
+
+bool parse_decimal(std::string_view text, double* out) {
+  std::size_t b = 0, e = text.size();
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (b < e && blank(text[b])) ++b;
+  while (e > b && blank(text[e - 1])) --e;
+  if (b < e && text[b] == '+') {  // fast_float takes '-' only
+    ++b;
+    if (b < e && text[b] == '-') return false;
+  }
+  if (b == e) return false;
+  double v = 0;
+  const auto r = fast_float::from_chars(text.data() + b, text.data() + e, v);
+  if (r.ec != std::errc() || r.ptr != text.data() + e || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+namespace {
+
 // "%.0f" of an integer below 1e15 (exact in a uint64).
 std::string format_integer(double value) {
   char buffer[24];
@@ -128,7 +149,7 @@ std::string format_shortest_printf(double value) {
   char buffer[64];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (same_bits(std::strtod(buffer, nullptr), value)) break;
+    if (same_bits(read_back(buffer), value)) break;
   }
   return buffer;
 }

@@ -13,12 +13,19 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace gapless {
 
 // Shortest "%.*g" text that parses back to exactly `value`; integers below
 // 1e15 as "%.0f" (no exponent: %g would turn 100 into "1e+02").
 std::string format_shortest(double value);
+
+// A decimal number, the whole of `text` but for surrounding blanks, with an
+// optional sign; correctly rounded (fast_float, as strtod): the same double
+// in every build, without the C library's strtod (which the wasm module's
+// size budget leaves out). False for anything else, or a non-finite value.
+bool parse_decimal(std::string_view text, double* out);
 
 // printf("%.*f", decimals, value), appended to `out`.
 void append_fixed(std::string& out, double value, int decimals);

@@ -66,12 +66,7 @@ std::vector<std::string> split_commas(std::string_view s) {
   return out;
 }
 
-bool parse_double(std::string_view text, double* out) {
-  const std::string s(text);
-  char* end = nullptr;
-  *out = std::strtod(s.c_str(), &end);
-  return !s.empty() && *end == '\0' && std::isfinite(*out);
-}
+bool parse_double(std::string_view text, double* out) { return parse_decimal(text, out); }
 
 }  // namespace
 

@@ -7,26 +7,33 @@ namespace gapless {
 namespace {
 
 // Millimetres per unit, 0 when unknown: trimmed, compared without case and
-// without building a string (the wasm budget).
+// without building a string. One table and one loop (the wasm budget: the
+// comparisons written out one by one took 5 KB).
+#if defined(__clang__)
+__attribute__((minsize, noinline))
+#endif
 double unit_scale(const std::string& units) {
+  struct Unit {
+    const char* name;
+    double mm;
+  };
+  static const Unit kUnits[] = {
+      {"mm", 1},        {"millimeter", 1},   {"millimeters", 1},  {"millimetre", 1},
+      {"millimetres", 1}, {"cm", 10},        {"centimeter", 10},  {"centimeters", 10},
+      {"centimetre", 10}, {"centimetres", 10}, {"m", 1000},       {"meter", 1000},
+      {"meters", 1000}, {"metre", 1000},     {"metres", 1000},    {"in", 25.4},
+      {"inch", 25.4},   {"inches", 25.4}};
   std::size_t begin = 0, end = units.size();
   auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; };
   while (begin < end && space(units[begin])) ++begin;
   while (end > begin && space(units[end - 1])) --end;
-  auto is = [&](const char* name) {
+  for (const Unit& u : kUnits) {
     std::size_t i = begin;
-    for (; *name && i < end; ++name, ++i) {
-      const char c = units[i] >= 'A' && units[i] <= 'Z' ? char(units[i] - 'A' + 'a') : units[i];
-      if (c != *name) return false;
-    }
-    return !*name && i == end;
-  };
-  if (is("mm") || is("millimeter") || is("millimeters") || is("millimetre") || is("millimetres"))
-    return 1.0;
-  if (is("cm") || is("centimeter") || is("centimeters") || is("centimetre") || is("centimetres"))
-    return 10.0;
-  if (is("m") || is("meter") || is("meters") || is("metre") || is("metres")) return 1000.0;
-  if (is("in") || is("inch") || is("inches")) return 25.4;
+    const char* n = u.name;
+    for (; *n && i < end; ++n, ++i)
+      if ((units[i] >= 'A' && units[i] <= 'Z' ? char(units[i] - 'A' + 'a') : units[i]) != *n) break;
+    if (!*n && i == end) return u.mm;
+  }
   return 0.0;
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "format_number.h"
 #include "text_util.h"
 
 namespace gapless {
@@ -61,6 +62,29 @@ TEST(TextNumbers, ParsingIsExactlyStrtod) {
                           "nan", "1,5", "++1", "1e5x", " "}) {
     double got = 0;
     EXPECT_FALSE(text::parse_number(bad, &got)) << bad;
+  }
+}
+
+// Option values and the core's own texts read back without the C library's
+// strtod (parse_decimal): the same doubles as strtod, on blanks and a sign too.
+TEST(TextNumbers, ParseDecimalIsStrtodOnDecimalText) {
+  for (const char* s : {"200", " 200 ", "+5", "-5", "0.02", "1e-3", "2.5E+2", "0.5\n", "99.95"}) {
+    double got = 0;
+    ASSERT_TRUE(parse_decimal(s, &got)) << s;
+    EXPECT_TRUE(text::same_bits(got, std::strtod(s, nullptr))) << s;
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> any(-1e6, 1e6);
+  for (int i = 0; i < 20000; ++i) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", any(rng));
+    double got = 0;
+    ASSERT_TRUE(parse_decimal(b, &got)) << b;
+    ASSERT_TRUE(text::same_bits(got, std::strtod(b, nullptr))) << b;
+  }
+  for (const char* bad : {"", " ", "+", "+-5", "--5", "0x10", "inf", "nan", "1e400", "5abc", "1 2"}) {
+    double got = 0;
+    EXPECT_FALSE(parse_decimal(bad, &got)) << bad;
   }
 }
 

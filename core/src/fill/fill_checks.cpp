@@ -377,7 +377,9 @@ std::string held_reason(Method method, double expected_mm, double limit_mm,
   const double limit = limit_mm * (warning.empty() ? 1.0 : kWarnedShare);
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.1f", limit);
-  const std::string limit_text = std::strtod(buf, nullptr) == limit ? buf : format_shortest(limit);
+  double shown = 0;
+  const std::string limit_text =
+      parse_decimal(buf, &shown) && shown == limit ? buf : format_shortest(limit);
   std::snprintf(buf, sizeof buf, "%.1f", expected_mm);
   return "best candidate " + std::string(method_name(method)) + " expects " + buf + " mm > limit " +
          limit_text + " mm" +

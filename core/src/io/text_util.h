@@ -12,14 +12,7 @@
 
 #include "format_number.h"
 
-// A function on a path that runs only for odd input (a warning, an error
-// message): optimised for size in the wasm build (its 600 KiB budget) and
-// kept out of line. GCC (the native build) gets it as a plain function.
-#if defined(__clang__)
-#define GAPLESS_COLD __attribute__((cold, minsize, noinline))
-#else
-#define GAPLESS_COLD
-#endif
+#include "../cold.h"
 
 namespace gapless::text {
 
