@@ -9,7 +9,9 @@
 #include "gapless/options.h"
 #include "gapless/report.h"
 #include "gapless/review.h"
+#include "gapless/io.h"
 #include "synthetic.h"
+#include "test_data.h"
 
 namespace gapless {
 namespace {
@@ -115,6 +117,54 @@ TEST(Review, AHeldFillCanBeAcceptedAndABadDecisionIsAnError) {
   EXPECT_EQ(bad.error(), "decision for M8 frames 1451-1521: the trial has measured samples there");
   EXPECT_FALSE(
       apply_decisions(r.unfilled, copy, {{1, Decision::Choose, Method::Pca2013, ""}}).ok());
+}
+
+// Accepting a held fill in a review writes what `--accept` writes: the same
+// samples, the expectation and warnings it was held with plus the reason it
+// was held, and the checks of the written fill counted in the measured
+// trial's steps. (The review took the candidate's own, unscaled estimate,
+// dropped the warnings and counted jumps in the filled trial's steps: on
+// sprintbasket.c3d an accepted gap read 0.95 mm where --accept said 1.90 mm,
+// and a jump of 36 steps where --accept said 184.)
+TEST(Review, AcceptingAHeldFillIsWhatAcceptWrites) {
+  GAPLESS_REQUIRE_DATA(dir);
+  Result<Trial> read = read_trial(testing::read_file(dir + "/kineticstoolkit/sprintbasket.c3d"));
+  ASSERT_TRUE(read.ok()) << read.error();
+  FillOptions o = default_options();
+  o.keep_alternatives = true;
+  Trial filled = *read;
+  Result<FillReport> rep = fill(filled, o);
+  ASSERT_TRUE(rep.ok()) << rep.error();
+  int tried = 0;
+  for (size_t i = 0; i < rep->gaps.size() && tried < 4; ++i) {
+    const GapResult& held = rep->gaps[i];
+    if (held.filled || !held.over_limit || held.held.empty()) continue;
+    ++tried;
+    FillReport reviewed = *rep;
+    Result<Trial> t = apply_decisions(*read, reviewed, {{i, Decision::Accept, Method::Auto, ""}});
+    ASSERT_TRUE(t.ok()) << t.error();
+    FillOptions accepting = o;
+    accepting.accept = {{read->markers[held.gap.marker], held.gap.start}};
+    Trial cli = *read;
+    Result<FillReport> want = fill(cli, accepting);
+    ASSERT_TRUE(want.ok());
+    const GapResult &a = reviewed.gaps[i], &w = want->gaps[i];
+    ASSERT_EQ(w.gap.start, held.gap.start);
+    ASSERT_TRUE(w.filled) << w.reason;
+    EXPECT_TRUE(a.filled);
+    EXPECT_EQ(a.method, w.method);
+    EXPECT_TRUE(same_bits(a.expected_mean, w.expected_mean)) << a.expected_mean << " " << w.expected_mean;
+    EXPECT_TRUE(same_bits(a.expected_max, w.expected_max));
+    EXPECT_EQ(a.warnings, w.warnings);
+    EXPECT_EQ(a.over_limit, w.over_limit);
+    EXPECT_TRUE(same_bits(a.jump_start, w.jump_start) || (std::isnan(a.jump_start) && std::isnan(w.jump_start)));
+    EXPECT_TRUE(same_bits(a.jump_end, w.jump_end) || (std::isnan(a.jump_end) && std::isnan(w.jump_end)));
+    for (int f = held.gap.start; f <= held.gap.end; ++f)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_TRUE(same_bits(t->at(f, held.gap.marker, k), cli.at(f, held.gap.marker, k)));
+    EXPECT_EQ(a.decision, "accepted");
+  }
+  EXPECT_GT(tried, 0);
 }
 
 }  // namespace

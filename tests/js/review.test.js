@@ -104,11 +104,11 @@ describe('review decisions', () => {
   it('accepts every listed gap below X mm not decided yet, as one undo step', () => {
     const r = fresh();
     r.decide(0, 'reject');
-    expect(r.acceptBelow(5)).toBe(2); // 1 and 2 (0 is decided, 3 is over, 4 has no expectation)
+    // 1 (0 is decided, 2 has a warning, 3 is held, 4 has no expectation)
+    expect(r.acceptBelow(5)).toBe(1);
     expect(r.decisions().map((d) => [d.gap, d.action])).toEqual([
       [0, 'reject'],
       [1, 'accept'],
-      [2, 'accept'],
     ]);
     r.undo();
     expect(r.decisions()).toEqual([{ gap: 0, action: 'reject' }]);
@@ -124,11 +124,24 @@ describe('review decisions', () => {
     expect(r.decide(0, 'reject', { why: 'a ghost' })).toBe(false);
     r.undo();
     expect(r.decision(0).why).toBe('a swap');
-    expect(r.acceptBelow(5, { why: 'below 5 mm' })).toBe(2);
-    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', 'below 5 mm', 'below 5 mm']);
+    expect(r.acceptBelow(5, { why: 'below 5 mm' })).toBe(1);
+    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', 'below 5 mm']);
     r.undo();
-    expect(r.acceptBelow(5)).toBe(2);
-    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', undefined, undefined]);
+    expect(r.acceptBelow(5)).toBe(1);
+    expect(r.decisions().map((d) => d.why)).toEqual(['a swap', undefined]);
+  });
+
+  it('accepts below X mm only written fills without a warning: a held one, even expected at 1 mm, one by one', () => {
+    const r = new Review();
+    r.reset([
+      item(0, { expectedMm: 1 }),
+      // held at any estimate (no simulated gap vouches for it): a low expectation says nothing
+      item(1, { expectedMm: 1, overLimit: true, filled: false, held: true, status: 'not-filled', method: 'auto' }),
+      item(2, { expectedMm: 1, warnings: 2 }),
+    ]);
+    expect(r.acceptBelow(2)).toBe(1);
+    expect(r.decisions()).toEqual([{ gap: 0, action: 'accept' }]);
+    expect(r.decide(1, 'accept')).toBe(true); // one by one, it can
   });
 
   it('update keeps decisions, history and selection; reset clears them', () => {

@@ -20,16 +20,19 @@ const Alternative* alternative(const GapResult& r, Method m) {
 }
 
 // The gap as a fill now holds it: status, expectation and checks reset.
-void refill(Trial& t, GapResult& r, Method m, const std::vector<double>& xyz, double mean,
-            double max, std::vector<std::string>* trial_warnings) {
+// `checks` are the measured trial's (as the fill's own: fill.cpp computes
+// them before filling, so a jump counts the marker's measured steps).
+// `warnings`: the fill's own, before the checks of the written fill.
+void refill(Trial& t, const FillChecks& checks, GapResult& r, Method m,
+            const std::vector<double>& xyz, double mean, double max,
+            std::vector<std::string> warnings, std::vector<std::string>* trial_warnings) {
   copy_in(t, r.gap, xyz);
   r.filled = true;
   r.reason.clear();
   r.method = m;
   r.expected_mean = mean;
   r.expected_max = max;
-  r.warnings.clear();
-  const FillChecks checks = fill_checks(t, {r.gap.marker});
+  r.warnings = std::move(warnings);
   check_filled_gap(t, checks, r, trial_warnings);
 }
 
@@ -65,6 +68,12 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
                               const std::vector<GapDecision>& decisions) {
   Trial t = unfilled;
   normalize_missing(t);
+  // The measured trial's checks for the markers a decision refills.
+  std::vector<int> refilled;
+  for (const GapDecision& d : decisions)
+    if (d.gap < report.gaps.size() && (d.what == Decision::Accept || d.what == Decision::Choose))
+      refilled.push_back(report.gaps[d.gap].gap.marker);
+  const FillChecks checks = fill_checks(t, refilled);
   // The fill as it was: every filled gap written from its kept fill.
   for (const GapResult& r : report.gaps) {
     if (!r.filled) continue;
@@ -91,11 +100,18 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
         if (r.filled) break;  // already filled: accepting confirms it
         if (r.held_method == Method::Auto || r.held.empty())
           return make_error("decision for " + at + ": no fill was held back to accept");
+        // As `--accept` writes it (auto.cpp): the fill that was held, with
+        // the expectation and the warnings it was held with, and why it was
+        // held, then the checks of the written fill.
+        std::vector<std::string> warnings = r.warnings;
+        warnings.push_back(accepted_over(r.reason, r.held_limit_mm == 0));
         const Method m = r.held_method;
-        const Alternative* alt = alternative(r, m);
-        refill(t, r, m, r.held, alt ? alt->expected_mean : r.expected_mean,
-               alt ? alt->expected_max : r.expected_max, &report.warnings);
-        r.warnings.insert(r.warnings.begin(), "accepted by the user although auto held it back");
+        const std::vector<double> held = r.held;
+        refill(t, checks, r, m, held, r.expected_mean, r.expected_max, std::move(warnings),
+               &report.warnings);
+        r.over_limit = false;
+        r.held_method = Method::Auto;
+        r.held.clear();
         break;
       }
       case Decision::Choose: {
@@ -105,8 +121,8 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
                             " did not fill this gap");
         const Alternative chosen = *alt;
         clear_gap(t, r.gap);
-        refill(t, r, chosen.method, chosen.xyz, chosen.expected_mean, chosen.expected_max,
-               &report.warnings);
+        refill(t, checks, r, chosen.method, chosen.xyz, chosen.expected_mean, chosen.expected_max,
+               {}, &report.warnings);
         break;
       }
       case Decision::Reject:

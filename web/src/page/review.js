@@ -191,13 +191,17 @@ export class Review {
     return true;
   }
 
-  // Accepts every listed gap not decided yet whose fill (written or held)
-  // is expected below `mm`, each with `why` when given. -> how many.
+  // Accepts every listed gap not decided yet whose written fill is
+  // expected below `mm` and carries no warning, each with `why` when given.
+  // A fill auto held back, or one with a warning, is accepted one by one:
+  // its expectation alone does not vouch for it (a fill held at any estimate
+  // can expect 1 mm). -> how many.
   acceptBelow(mm, { why } = {}) {
     if (!Number.isFinite(mm)) return 0;
     const list = this.visible()
       .map((i) => this.item(i))
       .filter((g) => !this.byGap.has(g.index) && g.expectedMm != null && g.expectedMm < mm)
+      .filter((g) => !g.held && g.warnings === 0)
       .filter((g) => this.can(g.index, 'accept'))
       .map((g) => ({ index: g.index, action: 'accept', why }));
     return this.decideMany(list) ? list.length : 0;
