@@ -1,13 +1,14 @@
-// "0, 0, 0 is a gap": the page's --zeros-missing. Offered when the open TRC
+// The notes about the whole trial, and "0, 0, 0 is a gap": the page's --zeros-missing. Offered when the open TRC
 // has a marker at exactly 0, 0, 0; ticked, the file is read again with those
 // samples as gaps, and the filled download is the native CLI's with
 // --zeros-missing, byte for byte. Chromium against dist/.
+import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
 import { afterRequest } from './browser.js';
-import { cliFill, fill, nativeCli, openFile, openPage, serveDist } from './setup.js';
+import { PCA_R2, cliFill, fill, nativeCli, openFile, openPage, serveDist } from './setup.js';
 import { metresTrc, zerosTrc } from './synthetic.js';
 
 const cli = nativeCli('e2e read options');
@@ -18,6 +19,37 @@ afterAll(() => rmSync(work, { recursive: true, force: true }));
 const ZEROS = zerosTrc();
 const label = '#zeros-missing-label';
 const box = '[data-testid=zeros-missing]';
+
+describe('notes about the whole trial (e2e)', () => {
+  it("the reader's notes and the fill's notes about the trial stay in view after a fill", async () => {
+    const b = await openPage(server.url);
+    try {
+      const { page } = b;
+      const notes = async () =>
+        (await page.isVisible('[data-testid=trial-notes]')) ? await page.textContent('[data-testid=trial-notes]') : '';
+      await openFile(page, 'zeros-gap.trc', zerosTrc({ gaps: [[5, 100, 8]] }));
+      expect(await notes()).toMatch(/^Reading: marker .* is exactly 0, 0, 0 in /);
+      expect(await fill(page, 'linear')).toMatch(/^Fill took/);
+      expect(await notes()).toMatch(/^Reading: marker .* is exactly 0, 0, 0 in /);
+      // every marker has a gap: the CLI warns that each PCA centres on the markers it uses
+      const allGaps = metresTrc({ gaps: [0, 1, 2, 3, 4, 5, 6, 7].map((m) => [m, 50 + 20 * m, 10]) });
+      await openFile(page, 'all-gapped.trc', allGaps);
+      expect(await notes()).toBe('');
+      expect(await fill(page, 'pca-r2', { validate: false })).toMatch(/^Fill took/);
+      expect(await notes()).toContain(
+        'Fill: no marker is measured in every frame: each PCA centres on the markers it uses',
+      );
+      if (cli) {
+        const input = join(work, 'all-gapped.trc');
+        writeFileSync(input, allGaps);
+        const r = spawnSync(cli, ['fill', input, '-o', `${input}.out.trc`, ...PCA_R2], { encoding: 'utf8' });
+        expect(r.stderr).toContain('no marker is measured in every frame: each PCA centres on the markers it uses');
+      }
+    } finally {
+      await b.close();
+    }
+  });
+});
 
 describe('0, 0, 0 is a gap (e2e)', () => {
   it('is offered for zeros, reads them as gaps when ticked, and fills as the CLI does', async () => {

@@ -175,22 +175,29 @@ export function metresTrc({ markers = 8, frames = 400, firstFrame = 1001, gaps =
 // together, 200 frames at 100 Hz; `zeros`: [[marker, start (0-based),
 // length], ...] written as 0.000 0.000 0.000. Read as positions by default;
 // as gaps with the CLI's --zeros-missing (the page's "0, 0, 0 is a gap").
+// `gaps`: [[marker, start, length], ...] written as empty cells (real gaps).
 export function zerosTrc({
   zeros = [
     [1, 60, 30],
     [3, 150, 10],
   ],
+  gaps = [],
 } = {}) {
   const names = ['HEAD', 'LSHO', 'RSHO', 'LHIP', 'RHIP', 'SACR'];
   const frames = 200;
   const lines = trcHeader('zeros.trc', names, frames);
   const zero = (m, f) => zeros.some(([zm, start, length]) => zm === m && f >= start && f < start + length);
+  const empty = (m, f) => gaps.some(([gm, start, length]) => gm === m && f >= start && f < start + length);
   for (let f = 0; f < frames; f++) {
     const t = f / 100;
     const row = [f + 1, t.toFixed(2)];
     for (let m = 0; m < names.length; m++) {
       if (zero(m, f)) {
         row.push('0.000', '0.000', '0.000');
+        continue;
+      }
+      if (empty(m, f)) {
+        row.push('', '', '');
         continue;
       }
       const x = 800 * t + 100 * (m % 3) + 20 * Math.sin(2 * Math.PI * t + m);

@@ -5,7 +5,7 @@ import { repoRoot } from '../../scripts/web/data.mjs';
 import { pathToFileURL } from 'node:url';
 import { reportText } from '../../web/src/page/downloads.js';
 import { createEngine } from '../../web/src/worker/engine.js';
-import { fileFrame, formatMm, gapQuality, gapRows, gapStatus } from '../../web/src/shared/gaps.js';
+import { fileFrame, formatMm, gapQuality, gapRows, gapStatus, trialWarnings } from '../../web/src/shared/gaps.js';
 import { filledName, reportName, stemOf } from '../../web/src/shared/names.js';
 import {
   METHOD_CHOICES,
@@ -413,6 +413,19 @@ describe('fill options', () => {
     const xyz = new Float64Array(3 * 4 * 3);
     for (let f = 0; f < 3; f++) xs.forEach((x, i) => (xyz[(f * 4 + i) * 3] = x));
     expect(suggestNeighbours(xyz, 4, 3, 0, 1, 2)).toEqual({ near: [3], second: [1, 2] });
+  });
+});
+
+describe("the report's notes about the whole trial", () => {
+  it('are the warnings that name no gap', () => {
+    const w = [
+      'no marker is measured in every frame: each PCA centres on the markers it uses',
+      'LKNE frames 12-40: filled samples lie more than one range of motion outside the measured range',
+      'LKNE frames: a name with no range is about the trial',
+      'R KNE frames 1-2: a name with a space',
+    ];
+    expect(trialWarnings(w, ['LKNE', 'R KNE'])).toEqual([w[0], w[2]]);
+    expect(trialWarnings(undefined, [])).toEqual([]);
   });
 });
 

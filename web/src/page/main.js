@@ -89,6 +89,7 @@ const session = new Session({
 const trialView = new TrialView(
   {
     summary: $('summary'),
+    notes: $('trial-notes'),
     canvas: $('viewer'),
     viewerMessage: $('viewer-message'),
     markerLabel: $('marker-label'),

@@ -12,6 +12,33 @@ import { allSampleKinds, gapIntervals, markerSeries } from '../shared/chart-data
 import { frameTimes } from './playback.js';
 import { alternativesOf, alternativePaths } from '../shared/alternatives.js';
 import { renderAlternativesLegend } from './alternatives-view.js';
+import { trialWarnings } from '../shared/gaps.js';
+import { pageWording } from '../shared/messages.js';
+
+// The notes about the whole trial: what the reader noted on opening it, and
+// what the fill noted about the trial (the report's warnings that name no
+// gap), as the CLI prints them. They stay in view after a fill; at most
+// NOTES_SHOWN of each, with how many more.
+const NOTES_SHOWN = 8;
+export function renderTrialNotes(el, readerNotes, fillNotes) {
+  if (!el) return;
+  const items = [];
+  const add = (list, label) => {
+    list.slice(0, NOTES_SHOWN).forEach((w) => items.push(`${label}: ${pageWording(String(w))}`));
+    if (list.length > NOTES_SHOWN) items.push(`${label}: and ${list.length - NOTES_SHOWN} more (in the report)`);
+  };
+  add(readerNotes || [], 'Reading');
+  add(fillNotes || [], 'Fill');
+  el.replaceChildren(
+    ...items.map((text) => {
+      const li = document.createElement('li');
+      li.textContent = text;
+      return li;
+    }),
+  );
+  el.dataset.count = String(items.length);
+  el.hidden = items.length === 0;
+}
 
 // A long trial's charts are built in a task of their own (after the
 // viewer's and the overview's), so opening it does not hold the page's
@@ -67,6 +94,8 @@ export class TrialView {
     this.t = frameTimes(trial);
     this.kinds = allSampleKinds(trial.xyz, null, trial.markers.length, trial.numFrames);
     this.renderSummary(name, skeleton);
+    this.readerNotes = trial.warnings || [];
+    renderTrialNotes(this.el.notes, this.readerNotes, []);
     this.overview.setTrial(trial.markers, trial.numFrames, trial.gaps, trial.frameNumbers);
     this.showValidation(null);
     this.el.upAxis.value = upAxis;
@@ -102,6 +131,7 @@ export class TrialView {
     this.kinds = allSampleKinds(t.xyz, filled.xyz, t.markers.length, t.numFrames);
     this.viewer?.updateData(filled.xyz, this.kinds);
     this.suspects = filled.report.suspects || [];
+    renderTrialNotes(this.el.notes, this.readerNotes, trialWarnings(filled.report.warnings, t.markers));
     this.showValidation(filled.report, { limitMm, validated });
     this.renderCharts();
   }

@@ -48,6 +48,15 @@ function reportWarningsFor(gap, reportWarnings, markerName, frames) {
   return (reportWarnings || []).filter((w) => String(w).startsWith(prefix)).map((w) => String(w).slice(prefix.length));
 }
 
+// The report-level warnings that name no gap: about the whole trial or the
+// whole fill ("no marker is measured in every frame: ..."), which the gap
+// table cannot show. `markerNames`: the trial's.
+export function trialWarnings(reportWarnings, markerNames = []) {
+  const names = markerNames.map(String);
+  const namesAGap = (w) => names.some((n) => w.startsWith(`${n} frames `) && /^\d+-\d+: /.test(w.slice(n.length + 8)));
+  return (reportWarnings || []).map(String).filter((w) => !namesAGap(w));
+}
+
 // Every warning about a gap: its own (gapWarnings) and the report's that
 // name it, each once (a report warning that only repeats a gap warning,
 // e.g. with "; check this gap" added, is kept in its longer form).

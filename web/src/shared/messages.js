@@ -57,7 +57,7 @@ export function readerNotesMessage(name, warnings) {
 
 // The core's reader notes name the CLI's flags; the page names its own
 // control for the same thing.
-function pageWording(note) {
+export function pageWording(note) {
   return note
     .replace(/use --zeros-missing/g, 'tick "0, 0, 0 is a gap" beside Open file')
     .replace(/see --zeros-missing/g, 'see "0, 0, 0 is a gap" beside Open file');
