@@ -93,8 +93,10 @@ describe('units, frames and the report', () => {
           alternatives: g.alternatives.map((a) => a.method),
         };
       });
-      // a fill of a body that wobbles by millimetres: expected to millimetres, not metres
-      expect(gap.expectedMeanMm).toBeGreaterThan(0.01);
+      // in mm, not metres: this smooth motion fills a 30-frame gap to a few micrometres
+      // (border blending exact for a steady acceleration), which in metres would read
+      // a thousand times less
+      expect(gap.expectedMeanMm).toBeGreaterThan(0.001);
       expect(gap.expectedMeanMm).toBeLessThan(25);
       const shown = `${gap.expectedMeanMm.toFixed(2)} mm`;
       const [row] = await gapRows(b.page);
@@ -182,9 +184,12 @@ describe('units, frames and the report', () => {
     const b = await openPage(server.url);
     try {
       const before = await batchRequest(b.page);
+      // Gaps long enough that their expected errors are tenths of a millimetre: a
+      // table in metres would show them as 0.00 (this smooth motion fills short
+      // gaps to micrometres).
       await dropFiles(b.page, [
-        ['one.trc', TRIAL],
-        ['two.trc', metresTrc({ gaps: [[5, 40, 20]] })],
+        ['one.trc', metresTrc({ gaps: [[2, 100, 150]] })],
+        ['two.trc', metresTrc({ gaps: [[5, 100, 150]] })],
       ]);
       expect(await waitForBatch(b.page, before)).toMatchObject({ state: 'done', done: '2' });
       const head = await b.page.$$eval('[data-testid=batch-table] thead th', (ths) => ths.map((th) => th.textContent));
@@ -199,7 +204,7 @@ describe('units, frames and the report', () => {
         const cells = line.trim().split(',');
         expect(cells[7]).toBe('m');
         expect(rows[i][col]).toBe(`${Number(cells[6]).toFixed(2)} mm`);
-        expect(Number(cells[6])).toBeGreaterThan(0.01);
+        expect(Number(cells[6])).toBeGreaterThan(0.1);
       }
       expect(b.errors).toEqual([]);
     } finally {
