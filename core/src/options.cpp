@@ -66,8 +66,6 @@ std::vector<std::string> split_commas(std::string_view s) {
   return out;
 }
 
-bool parse_double(std::string_view text, double* out) { return parse_decimal(text, out); }
-
 }  // namespace
 
 const std::vector<OptionSpec>& option_specs() {
@@ -170,7 +168,7 @@ std::string set_option_text(FillOptions& o, const OptionSpec& spec, std::string_
   switch (spec.kind) {
     case OptionKind::Number:
     case OptionKind::Whole:
-      if (!parse_double(text, &v.number))
+      if (!parse_decimal(text, &v.number))
         return name + " expects a number, got '" + std::string(text) + "'";
       break;
     case OptionKind::Choice:
@@ -186,7 +184,7 @@ std::string set_option_text(FillOptions& o, const OptionSpec& spec, std::string_
       for (const std::string& item : split_commas(text)) {
         const std::size_t at = item.rfind('@');
         double start = -1;
-        if (at == std::string::npos || !parse_double(item.substr(at + 1), &start) ||
+        if (at == std::string::npos || !parse_decimal(item.substr(at + 1), &start) ||
             start != std::floor(start))
           return name + " expects NAME@START (START the gap's 0-based first frame), got '" +
                  item + "'";

@@ -1,5 +1,6 @@
 #include "gapless/review.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -69,9 +70,11 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
   Trial t = unfilled;
   normalize_missing(t);
   // The measured trial's checks for the markers a decision refills.
-  std::vector<int> refilled;
+  std::vector<int> refilled;  // each marker once
   for (const GapDecision& d : decisions)
-    if (d.gap < report.gaps.size() && (d.what == Decision::Accept || d.what == Decision::Choose))
+    if (d.gap < report.gaps.size() && (d.what == Decision::Accept || d.what == Decision::Choose) &&
+        std::find(refilled.begin(), refilled.end(), report.gaps[d.gap].gap.marker) ==
+            refilled.end())
       refilled.push_back(report.gaps[d.gap].gap.marker);
   const FillChecks checks = fill_checks(t, refilled);
   // The fill as it was: every filled gap written from its kept fill.
