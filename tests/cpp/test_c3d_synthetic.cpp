@@ -158,6 +158,83 @@ TEST(C3dRead, FramesBeyondTheHeaderRangeInZeroPaddingWereNeverRecorded) {
   EXPECT_EQ(read_ok(b).num_frames(), 5u);
 }
 
+TEST(C3dRead, FramesBelowTheHeaderRangeReadTheHeaderRange) {
+  // POINT:FRAMES 2 where the header's range and the data hold 4 frames: the
+  // last two frames (and any gap in them) are read, with a warning.
+  C3dSpec s = small_spec(84, true);
+  const std::string full = testing::build_c3d(s);
+  const Trial expected = read_ok(full);
+  ASSERT_EQ(expected.num_frames(), 4u);
+  s.frames_param = 2;
+  const Trial t = read_ok(testing::build_c3d(s));
+  EXPECT_EQ(t.num_frames(), 4u);
+  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
+  for (std::size_t i = 0; i < t.xyz.size(); ++i)
+    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
+                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
+        << i;
+  bool warned = false;
+  for (const std::string& w : t.warnings)
+    warned = warned || w.find("POINT:FRAMES is 2 but the header's frame range holds 4") !=
+                           std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(C3dRead, PointUsedThatDoesNotFitTheDataGivesWayToTheHeader) {
+  // 3 points in the header and the data, POINT:USED 2: frames of 2 points
+  // would read every frame past the first from the wrong bytes. Only the
+  // header's count makes the 100 frames fill the data section: it is used.
+  C3dSpec s = small_spec(84, true);
+  s.frames = 100;
+  s.samples.clear();
+  for (std::size_t f = 0; f < s.frames; ++f)
+    for (std::size_t m = 0; m < 3; ++m)
+      s.samples.push_back({100.5 * (m + 1) + f, -20.0 - f, 1000.0 + 0.5 * m, f == 50 ? -1.0 : 2.0});
+  const std::string good = testing::build_c3d(s);
+  const Trial expected = read_ok(good);
+  std::string b = good;
+  const std::size_t used = b.find("USED");  // POINT's (the builder writes POINT first)
+  ASSERT_NE(used, std::string::npos);
+  testing::put16(b, used + 4 + 2 + 1 + 1, 2, 84);
+  const Trial t = read_ok(b);
+  EXPECT_EQ(t.markers, expected.markers);
+  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
+  for (std::size_t i = 0; i < t.xyz.size(); ++i)
+    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
+                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
+        << i;
+  bool warned = false;
+  for (const std::string& w : t.warnings)
+    warned = warned || w.find("POINT:USED is 2 but the header says 3 points; using the header's") !=
+                           std::string::npos;
+  EXPECT_TRUE(warned);
+  // POINT:USED above the header's count, and the data sized for it: USED.
+  std::string w = good;
+  testing::put16(w, 2, 2, 84);  // header: 2 points
+  const Trial tw = read_ok(w);
+  EXPECT_EQ(tw.markers, expected.markers);
+}
+
+TEST(C3dRead, AFrameCountThatWrappedPast65535ReadsEveryFrame) {
+  // 70 000 frames, no TRIAL fields: the header stops at 65535 and the int16
+  // POINT:FRAMES wrapped to 70000 - 65536 = 4464. The file holds them all.
+  C3dSpec s = small_spec(84, true);
+  s.labels = {"A"};
+  s.samples.clear();
+  s.frames = 70000;
+  for (std::size_t f = 0; f < s.frames; ++f)
+    s.samples.push_back({1.0 + f % 7, 2, 3, f == 69000 ? -1.0 : 0.0});
+  s.frames_param = static_cast<std::uint16_t>(70000 - 65536);
+  const Trial t = read_ok(testing::build_c3d(s));
+  EXPECT_EQ(t.num_frames(), 70000u);
+  EXPECT_TRUE(t.missing(69000, 0));
+  EXPECT_FALSE(t.missing(68999, 0));
+  bool warned = false;
+  for (const std::string& w : t.warnings)
+    warned = warned || w.find("wrapped past 65535") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
 TEST(C3dRead, DataStartParameterDisagreeingWithTheHeader) {
   const C3dSpec s = small_spec(84, true);
   const std::string good = testing::build_c3d(s);
@@ -351,9 +428,20 @@ TEST(C3dErrors, MalformedInputNamesSectionAndByte) {
   s = small_spec(84, false);
   s.labels.assign(3, "M");
   b = testing::build_c3d(s);
-  // POINT:USED -1: 65535 points read unsigned, far more than the file holds.
+  // POINT:USED -1: 65535 points read unsigned, far more than the file
+  // holds; the header's 3 are what its frames hold, and are read.
   const std::size_t used = b.find("USED") + 4 + 2 + 2;
   testing::put16(b, used, 0xFFFF, 84);
+  const Trial by_header = read_ok(b);
+  EXPECT_EQ(by_header.num_markers(), 3u);
+  EXPECT_EQ(by_header.num_frames(), 4u);
+  bool said = false;
+  for (const std::string& w : by_header.warnings)
+    said = said || w.find("POINT:USED is 65535 but the header says 3 points; using the header's") !=
+                       std::string::npos;
+  EXPECT_TRUE(said);
+  // With the header saying so too, 65535 points do not fit: an error.
+  testing::put16(b, 2, 0xFFFF, 84);
   expect_error(b, "data section, byte 1025: 4 frames of 524286 bytes (65535 points");
   b = good;
   const std::size_t link = b.find("POINT") + 5;  // the group's next-record word

@@ -187,10 +187,9 @@ Result<Trial> read_c3d(std::string_view bytes) {
   if (!(points >= 0 && points <= 65535))
     return make_error(param_at(*numeric(params, "POINT", "USED")) + "POINT:USED is " +
                       std::to_string(points) + " (expected 0 to 65535)");
-  if (points != codec.u16(bytes.data() + 2))
-    warnings.push_back("POINT:USED is " + std::to_string(static_cast<long>(points)) +
-                       " but the header says " + std::to_string(codec.u16(bytes.data() + 2)) +
-                       " points; using POINT:USED (check the markers if the file looks wrong)");
+  const std::uint64_t header_points = codec.u16(bytes.data() + 2);
+  // When they disagree, which one is used is decided with the data's size.
+  const bool points_disagree = points != static_cast<double>(header_points);
   double scale = codec.f32(bytes.data() + 12);
   std::string scale_source = header_at(12) + "SCALE";
   if (const Parameter* p = numeric(params, "POINT", "SCALE")) {
@@ -283,6 +282,28 @@ Result<Trial> read_c3d(std::string_view bytes) {
   const std::uint64_t word_bytes = layout.floats ? 4 : 2;
   std::uint64_t frame_bytes = (static_cast<std::uint64_t>(layout.points) * 4 + analog) * word_bytes;
   const std::uint64_t available = bytes.size() - layout.data_offset;
+  if (points_disagree) {
+    // POINT:USED wins (the guide's rule) unless only the header's count
+    // makes the header's frame range end in the file's last block: frames
+    // of the wrong size would read every frame past the first from the
+    // wrong bytes.
+    auto ends_in_last_block = [&](std::uint64_t point_count) {
+      const std::uint64_t fb = (point_count * 4 + analog) * word_bytes;
+      const std::uint64_t need = header_frames * fb;
+      return header_frames > 0 && fb > 0 && need <= available && available - need < c3d::kBlock;
+    };
+    const bool use_header =
+        !ends_in_last_block(layout.points) && ends_in_last_block(header_points);
+    warnings.push_back("POINT:USED is " + std::to_string(layout.points) + " but the header says " +
+                       std::to_string(header_points) + " points; using " +
+                       (use_header ? "the header's, the only count whose frames fill the data "
+                                     "section"
+                                   : "POINT:USED (check the markers if the file looks wrong)"));
+    if (use_header) {
+      layout.points = static_cast<std::size_t>(header_points);
+      frame_bytes = (static_cast<std::uint64_t>(layout.points) * 4 + analog) * word_bytes;
+    }
+  }
   if (frame_bytes == 0 && frames > 0)
     return make_error("POINT:USED and the analog channels are 0: the file holds no samples");
   auto fits = [&](std::uint64_t n) { return frame_bytes == 0 || n <= available / frame_bytes; };
@@ -312,6 +333,22 @@ Result<Trial> read_c3d(std::string_view bytes) {
                         std::to_string(analog) + " analog samples) do not fit in the " +
                         std::to_string(available) + " bytes left in the file");
     }
+  }
+  if (frames > 0 && frames < header_frames && frame_bytes > 0 && fits(header_frames) &&
+      frames_source != header_at(6) + "the frame range") {
+    // POINT:FRAMES below the header's range, which the file holds: a count
+    // that wrapped past 65535 (an int16) or a writer that stopped counting.
+    // Reading it would drop the last frames, and their gaps, silently.
+    const std::uint64_t held = available / frame_bytes;
+    const bool wrapped = held > 65535 && held % 65536 == frames % 65536;
+    const std::uint64_t use = wrapped ? held : header_frames;
+    warnings.push_back(frames_source + " is " + std::to_string(frames) + " but " +
+                       (wrapped ? "the file holds " + std::to_string(held) +
+                                      " frames (a 16-bit count wrapped past 65535)"
+                                : "the header's frame range holds " +
+                                      std::to_string(header_frames) + ", which the file has") +
+                       "; reading " + std::to_string(use) + " frames");
+    frames = use;
   }
   if (header_frames > 0 && frames > header_frames && frames <= 65535 && frame_bytes > 0) {
     // POINT:FRAMES one (or a few) above the header's range, the surplus lying
