@@ -389,6 +389,11 @@ TEST(C3dErrors, MalformedInputNamesSectionAndByte) {
   s.labels_dims_override = 250;
   expect_error(testing::build_c3d(s), "parameter 'POINT:LABELS' dimensions (6 x 250) exceed");
   b = good;
+  // POINT:RATE's link pointing inside its own record: what follows it would
+  // be read from the wrong bytes (LABELS, UNITS dropped unsaid).
+  testing::put16(b, b.find("RATE") + 4, 2, 84);
+  expect_error(b, "parameter 'POINT:RATE' points into its own record for the next one (offset 2");
+  b = good;
   testing::put16(b, 16, 5000, 84);  // header DATA_START
   expect_error(b, "header, byte 17: DATA_START is block 5000, past the end of the file");
   s = small_spec(86, false);

@@ -122,6 +122,14 @@ const Parameter* Parameters::find(std::string_view group, std::string_view name)
 }
 
 namespace {
+// The message of a record whose link points into its own link word or data.
+GAPLESS_COLD std::string into_own_record(std::size_t link, const std::string& label, int next,
+                                         std::size_t pos, std::size_t own_end) {
+  return at(link) + label + " points into its own record for the next one (offset " +
+         std::to_string(next) + ", to byte " + std::to_string(pos + 1) + "; the record ends at byte " +
+         std::to_string(own_end) + ")";
+}
+
 GAPLESS_COLD void past_the_end(Parameters* out, std::size_t link, const std::string& label,
                                int next, std::size_t pos) {
   out->warnings.push_back(at(link) + label + " points past the section's end (offset " +
@@ -149,6 +157,7 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
                         " characters runs past the end of the section (byte " +
                         std::to_string(end) + ")");
     const std::string name = upper(bytes.substr(pos + 2, n));
+    std::size_t data_end = 0;  // a parameter's: where its data ends
     const int id_abs = id < 0 ? -id : id;
     out.records.push_back({pos, link, id, name});
     // Names are quoted escaped and short: in a corrupt section they are
@@ -185,6 +194,7 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
                           std::to_string(p.data_offset + size) + ", the section at byte " +
                           std::to_string(end));
       }
+      data_end = p.data_offset + static_cast<std::size_t>(size);
       out.list.push_back(std::move(p));
       group_ids.push_back(id_abs);
     }
@@ -194,6 +204,10 @@ Result<Parameters> parse_parameters(std::string_view bytes, std::size_t start, s
       return make_error(at(link) + label + " points backwards to the next record (offset " +
                         std::to_string(next) + ")");
     pos = link + static_cast<std::size_t>(next);
+    // The next record inside this one's own link word or data: the records
+    // after it would be read from the wrong bytes (and dropped unsaid).
+    if (pos < std::max(link + 2, data_end))
+      return make_error(into_own_record(link, label, next, pos, std::max(link + 2, data_end)));
     if (pos + 2 > end && pos != end) past_the_end(&out, link, label, next, pos);
   }
   // Groups may follow their parameters, so names are resolved at the end.
