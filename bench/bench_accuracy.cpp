@@ -10,6 +10,9 @@
 //     (GAPLESS_BENCH_ONLY=4 runs it alone).
 //  5. Short crops of the gap-free trials, one marker missing for most of
 //     each (GAPLESS_BENCH_ONLY=5 runs it alone).
+//  6. Faults that leave a marker where it cannot be on its segment (stuck
+//     back elsewhere, a ghost, a frozen value) around a gap
+//     (GAPLESS_BENCH_ONLY=6 runs it alone).
 // Prints markdown to stdout, writes SVGs into argv[1] (default docs/figures).
 // Every method runs with its default options: nothing is tuned to the data.
 #include <algorithm>
@@ -2224,6 +2227,199 @@ void short_crops_section() {
   std::printf("\n");
   std::fflush(stdout);
 }
+// ---------------------------------------------------------------- section 6
+//
+// Faults that leave a marker where it cannot be on its segment, put into the
+// gap-free trials around one gap of one marker: stuck back 30 or 50 mm
+// elsewhere (from the middle of the gap on: the truth for the gap's first
+// half is where it was, for its second half where it went), a ghost sample
+// 60 mm off in the middle of the gap (splitting it in two), a value the
+// exporter froze for 0.2 s before the gap, and no fault (the controls: a
+// flag there is a false one). auto with its defaults. Not tuned on: added
+// to check the relocation check (fill_checks.h) away from the probes it was
+// found by. GAPLESS_BENCH_ONLY=6 runs it alone; GAPLESS_BENCH_SEEDS sets the
+// seeds (default 2: 6 markers x 3 lengths x 5 faults per trial and seed).
+
+const char* const kFaultTargets[] = {kBalance, "opensim-core/constraintTest.trc",
+                                     "btk/SprintMotion.trc", "btk/Dance.c3d"};
+const char* const kFaults[] = {"none", "stuck back 30 mm", "stuck back 50 mm", "ghost 60 mm",
+                               "frozen 0.2 s"};
+
+struct FaultCase {
+  int target = 0, marker = 0, start = 0, length = 0, fault = 0;
+  unsigned seed = 0;
+};
+struct FaultResult {
+  bool flagged = false, held = false, filled = false;
+  double expected = kNaN, actual = kNaN;  // mm; of the gap (or gaps) auto filled, sample-weighted
+  bool warned = false;                     // a filled gap carries some warning
+};
+
+void faults_section() {
+  std::printf("## 6. Markers that cannot be where they are on their segment\n\n");
+  std::vector<Trial> trials;
+  for (const char* f : kFaultTargets) {
+    Result<Trial> t = load(f);
+    trials.push_back(t ? coordinates(*t, 0, static_cast<int>(t->num_frames())) : Trial{});
+  }
+  const char* seeds_env = std::getenv("GAPLESS_BENCH_SEEDS");
+  const unsigned seeds = seeds_env ? static_cast<unsigned>(std::max(1, std::atoi(seeds_env))) : 2;
+  std::vector<FaultCase> cases;
+  for (unsigned seed = 1; seed <= seeds; ++seed)
+    for (int t = 0; t < 4; ++t) {
+      const int n = static_cast<int>(trials[t].num_frames());
+      const int markers = static_cast<int>(trials[t].num_markers());
+      if (n < 400 || markers < 4) continue;
+      std::mt19937 rng(seed * 6151u + static_cast<unsigned>(t) * 3571u);
+      for (int k = 0; k < 6; ++k) {
+        const int marker = static_cast<int>(rng() % static_cast<unsigned>(markers));
+        for (int length : {10, 60, 200}) {
+          const int start = n / 5 + static_cast<int>(rng() % static_cast<unsigned>(n - 2 * (n / 5) - length));
+          for (int fault = 0; fault < 5; ++fault) cases.push_back({t, marker, start, length, fault, seed});
+        }
+      }
+    }
+  std::vector<FaultResult> results(cases.size());
+  parallel_for(static_cast<int>(cases.size()), [&](int i) {
+    const FaultCase& c = cases[i];
+    const Trial& original = trials[c.target];
+    const int n = static_cast<int>(original.num_frames());
+    const int m = c.marker;
+    const double per_mm = 1.0 / mm_per_unit(original.units);
+    Trial truth = original, gapped = original;
+    std::mt19937 rng(c.seed * 977u + static_cast<unsigned>(i));
+    std::normal_distribution<double> normal(0, 1);
+    double dir[3];
+    double norm = 0;
+    for (double& d : dir) d = normal(rng), norm += d * d;
+    for (double& d : dir) d /= std::sqrt(norm);
+    const int end = c.start + c.length - 1;
+    if (c.fault == 1 || c.fault == 2) {
+      // In the frame of the three markers nearest to it on average: a move
+      // on its segment, carried along as the segment turns.
+      std::vector<std::pair<double, int>> near;
+      for (int d = 0; d < static_cast<int>(original.num_markers()); ++d) {
+        if (d == m) continue;
+        double sum = 0;
+        int k = 0;
+        for (int f = 0; f < n; f += 10) {
+          if (original.missing(f, m) || original.missing(f, d)) continue;
+          double e2 = 0;
+          for (int a = 0; a < 3; ++a) e2 += std::pow(original.at(f, m, a) - original.at(f, d, a), 2);
+          sum += std::sqrt(e2), ++k;
+        }
+        if (k > 0) near.push_back({sum / k, d});
+      }
+      std::sort(near.begin(), near.end());
+      const double by = (c.fault == 1 ? 30.0 : 50.0) * per_mm;
+      for (int f = (c.start + end) / 2; f < n && near.size() >= 3; ++f) {
+        double u[3], v[3], w[3];
+        for (int a = 0; a < 3; ++a) {
+          u[a] = original.at(f, near[1].second, a) - original.at(f, near[0].second, a);
+          v[a] = original.at(f, near[2].second, a) - original.at(f, near[0].second, a);
+        }
+        const double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (double& x : u) x /= nu;
+        const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        for (int a = 0; a < 3; ++a) v[a] -= uv * u[a];
+        const double nv = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        for (double& x : v) x /= nv;
+        w[0] = u[1] * v[2] - u[2] * v[1], w[1] = u[2] * v[0] - u[0] * v[2],
+        w[2] = u[0] * v[1] - u[1] * v[0];
+        for (int a = 0; a < 3; ++a) {
+          const double d = by * (dir[0] * u[a] + dir[1] * v[a] + dir[2] * w[a]);
+          if (std::isfinite(d)) truth.at(f, m, a) += d, gapped.at(f, m, a) += d;
+        }
+      }
+    }
+    if (c.fault == 4) {
+      const int frozen = std::max(2, static_cast<int>(std::lround(0.2 * original.rate)));
+      for (int f = std::max(1, c.start - frozen); f < c.start; ++f)
+        for (int a = 0; a < 3; ++a) gapped.at(f, m, a) = gapped.at(std::max(0, c.start - frozen - 1), m, a);
+    }
+    for (int f = c.start; f <= end; ++f)
+      for (int a = 0; a < 3; ++a) gapped.at(f, m, a) = kNaN;
+    const int ghost = (c.start + end) / 2;
+    if (c.fault == 3)
+      for (int a = 0; a < 3; ++a) gapped.at(ghost, m, a) = original.at(ghost, m, a) + 60.0 * per_mm * dir[a];
+    Trial work = gapped;
+    FillOptions o;  // auto, the defaults
+    Result<FillReport> r = fill(work, o);
+    FaultResult& out = results[i];
+    if (!r) return;
+    const double mm = mm_per_unit(original.units);
+    double err = 0, expected = 0;
+    int samples = 0;
+    for (const GapResult& g : r->gaps) {
+      if (g.gap.marker != m || g.gap.end < c.start || g.gap.start > end) continue;
+      for (const std::string& w : g.warnings)
+        out.flagged = out.flagged || w.find("across the gap") != std::string::npos ||
+                      w.find("between two of its gaps") != std::string::npos ||
+                      w.find("holds one exact position") != std::string::npos;
+      if (!g.filled) {
+        out.held = true;
+        continue;
+      }
+      out.warned = out.warned || !g.warnings.empty();
+      for (int f = g.gap.start; f <= g.gap.end; ++f) {
+        double e2 = 0;
+        for (int a = 0; a < 3; ++a) e2 += std::pow(work.at(f, m, a) - truth.at(f, m, a), 2);
+        err += std::sqrt(e2) * mm, expected += g.expected_mean * mm, ++samples;
+      }
+    }
+    if (samples > 0) {
+      out.filled = true;
+      out.actual = err / samples;
+      out.expected = expected / samples;
+    }
+  });
+  std::printf(
+      "Faults put into the four gap-free trials around one gap (10, 60 or 200 frames, inside the "
+      "trial's middle three fifths) of 6 random markers per trial and seed: the marker stuck back "
+      "30 or 50 mm elsewhere on its segment from the middle of the gap on (in the frame of its "
+      "three nearest markers, a random direction; the truth for the gap's second half is the new "
+      "place), a ghost sample 60 mm off in the middle of the gap, its value frozen for 0.2 s "
+      "before the gap, or nothing (the controls); %u seeds, %zu cases. auto with its defaults. "
+      "\"Flagged\": a gap of the case carries the relocation warning (fill_checks.h; on a control "
+      "it is a false flag). \"Filled good-looking, off\": auto filled it, with no warning at all, "
+      "and its mean error is more than 3× expected + 2 mm (the silent wrong fill the check is "
+      "for).\n\n",
+      seeds, cases.size());
+  std::printf("| fault | cases | flagged | auto held (some of it) | auto filled, no warning | "
+              "filled good-looking, off | mean error of the fills without a warning (mm) |\n"
+              "|---|---|---|---|---|---|---|\n");
+  for (int fault = 0; fault < 5; ++fault) {
+    int count = 0, flagged = 0, held = 0, quiet = 0, off = 0;
+    double sum = 0;
+    for (size_t i = 0; i < cases.size(); ++i) {
+      if (cases[i].fault != fault) continue;
+      const FaultResult& r = results[i];
+      ++count, flagged += r.flagged, held += r.held;
+      if (r.filled && !r.warned) {
+        ++quiet, sum += r.actual;
+        off += r.actual > 3 * r.expected + 2;
+      }
+    }
+    std::printf("| %s | %d | %d | %d | %d | %d | %s |\n", kFaults[fault], count, flagged, held,
+                quiet, off, fmt(quiet ? sum / quiet : kNaN).c_str());
+  }
+  std::printf("\nPer trial, flagged of the cases with a fault / false flags of the controls:\n\n"
+              "| trial | flagged (faults) | false flags (controls) |\n|---|---|---|\n");
+  for (int t = 0; t < 4; ++t) {
+    int faults = 0, hit = 0, controls = 0, false_flags = 0;
+    for (size_t i = 0; i < cases.size(); ++i) {
+      if (cases[i].target != t) continue;
+      if (cases[i].fault == 0)
+        ++controls, false_flags += results[i].flagged;
+      else
+        ++faults, hit += results[i].flagged;
+    }
+    std::printf("| %s | %d of %d | %d of %d |\n", kFaultTargets[t], hit, faults, false_flags,
+                controls);
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -2259,6 +2455,11 @@ int main(int argc, char** argv) {
     lap("short crops");
     return 0;
   }
+  if (only == "6") {
+    faults_section();
+    lap("faults");
+    return 0;
+  }
   paper_protocol(*balance);
   lap("paper protocol");
   if (only == "paper") return 0;
@@ -2275,5 +2476,7 @@ int main(int argc, char** argv) {
   lap("training");
   short_crops_section();
   lap("short crops");
+  faults_section();
+  lap("faults");
   return 0;
 }

@@ -369,3 +369,33 @@ TEST(Methods, NamesRoundTrip) {
 
 }  // namespace
 }  // namespace gapless
+
+namespace gapless {
+namespace {
+
+TEST(FillReport, AFillWithNoEstimateSaysSo) {
+  // M1 measured in single frames only: no simulated gap fits, so pca (asked
+  // for) fills with no expected error, and says why in a warning, not with
+  // a bare null that reads like nothing to worry about.
+  Trial t = testing::synthetic_trial(400, 8, 3);
+  for (int f = 0; f < 400; ++f)
+    if (f % 40 != 20)
+      for (int a = 0; a < 3; ++a) t.at(f, 0, a) = std::numeric_limits<double>::quiet_NaN();
+  FillOptions o;
+  o.method = Method::Pca;
+  Result<FillReport> r = fill(t, o, nullptr);
+  ASSERT_TRUE(r) << r.error();
+  int filled = 0;
+  for (const GapResult& g : r->gaps) {
+    if (!g.filled) continue;
+    ++filled;
+    EXPECT_TRUE(std::isnan(g.expected_mean));
+    bool said = false;
+    for (const std::string& w : g.warnings) said = said || w.rfind("no expected error: ", 0) == 0;
+    EXPECT_TRUE(said) << g.gap.start;
+  }
+  EXPECT_GT(filled, 0);
+}
+
+}  // namespace
+}  // namespace gapless

@@ -110,7 +110,8 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
   for (const Gap& g : gaps)
     if (gapped.empty() || gapped.back() != g.marker) gapped.push_back(g.marker);
   const DonorStats stats = needs_stats ? donor_stats(trial, gapped) : DonorStats{};
-  const FillChecks checks = fill_checks(trial, gapped);
+  FillChecks checks = fill_checks(trial, gapped);
+  find_relocations(trial, gaps, target_frames, &checks);
 
   std::vector<std::vector<MethodScore>> scores;
   // A single method's progress: its validation (a step per marker and
@@ -168,9 +169,12 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
   if (!scores.empty()) {
     gaps_by_marker.resize(trial.num_markers());
     for (const Gap& g : gaps) gaps_by_marker[g.marker].push_back(g);
+    // (the gaps come by marker, then start: an insertion pass keeps them
+    // so in one step per gap, in less wasm code than std::sort's)
     for (std::vector<Gap>& own : gaps_by_marker)
-      std::sort(own.begin(), own.end(),
-                [](const Gap& a, const Gap& b) { return a.start < b.start; });
+      for (size_t i = 1; i < own.size(); ++i)
+        for (size_t j = i; j > 0 && own[j].start < own[j - 1].start; --j)
+          std::swap(own[j], own[j - 1]);
   }
   std::vector<std::string> geometry(report.gaps.size());  // per gap: check_filled_gap's
   std::vector<std::pair<size_t, size_t>> added(report.gaps.size(), {0, 0});  // its trial warnings
@@ -178,7 +182,13 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
     GapResult& r = report.gaps[i];
     if (!scores.empty()) {
       r.expected = scores[i];
-      for (MethodScore& s : r.expected)
+      for (MethodScore& s : r.expected) {
+        // Filled, as the user asked, with no simulated gap to judge it by:
+        // said, so that no one reads the missing number as a good one.
+        if (s.method == r.method && s.simulated == 0 && r.filled)
+          r.warnings.push_back("no expected error: " +
+                               (s.note.empty() ? std::string("no simulated gap could be scored")
+                                               : s.note));
         if (s.method == r.method && s.simulated > 0 && r.filled) {
           std::vector<double> xyz;
           for (int f = r.gap.start; f <= r.gap.end; ++f)
@@ -199,6 +209,7 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
           if (s.extrapolated) r.warnings.push_back(extrapolation_warning(s, r.gap.length()));
           add_harder_warning(s, s.mean_error * mm_per_unit(trial.units), &r.warnings);
         }
+      }
     }
     unfill_if_unstorable(trial, r);
     if (options.keep_alternatives && method != Method::Auto && r.filled) {

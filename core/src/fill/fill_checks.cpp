@@ -1,12 +1,14 @@
 #include "fill_checks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
 #include <limits>
 
+#include "cold.h"
 #include "format_number.h"
 #include "gapless/progress.h"
 #include "gapless/report.h"
@@ -52,9 +54,14 @@ std::vector<RigidNeighbour> rigid_neighbours(const Trial& t, int m) {
     const double mean = sum / n, sd = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
     if (mean > 0 && sd < kRigidShare * mean) out.push_back({d, mean, sd, lo, hi});
   }
-  std::sort(out.begin(), out.end(), [](const RigidNeighbour& a, const RigidNeighbour& b) {
+  // Most rigid first (ties: the lower index), by insertion: a few dozen
+  // at most, and a total order, so the same as any sort (and less code in
+  // the wasm module than std::sort's).
+  auto before = [](const RigidNeighbour& a, const RigidNeighbour& b) {
     return a.sd / a.mean < b.sd / b.mean || (a.sd / a.mean == b.sd / b.mean && a.marker < b.marker);
-  });
+  };
+  for (size_t i = 1; i < out.size(); ++i)
+    for (size_t j = i; j > 0 && before(out[j], out[j - 1]); --j) std::swap(out[j], out[j - 1]);
   if (out.size() > static_cast<size_t>(kRigidNeighbours)) out.resize(kRigidNeighbours);
   // The range over every frame both are measured in, not the sample: the
   // segment floor (segment_excess) must not count as excess what the
@@ -110,6 +117,312 @@ FillChecks fill_checks(const Trial& t, const std::vector<int>& gapped) {
     }
   }
   return c;
+}
+
+namespace {
+
+// Marker m's position in the frame of markers a, b, c at frame f (origin a,
+// first axis towards b, second in the plane of c); false where one of them
+// is missing or c lies within about 15 degrees of the line ab (the frame's
+// turn about that line would be noise).
+bool local_position(const Trial& t, int f, int m, const int* abc, double p[3]) {
+  if (t.missing(f, m) || t.missing(f, abc[0]) || t.missing(f, abc[1]) || t.missing(f, abc[2]))
+    return false;
+  double u[3], v[3], d[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = t.at(f, abc[1], k) - t.at(f, abc[0], k);
+    v[k] = t.at(f, abc[2], k) - t.at(f, abc[0], k);
+    d[k] = t.at(f, m, k) - t.at(f, abc[0], k);
+  }
+  const double nu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  const double nv0 = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(nu > 0) || !(nv0 > 0)) return false;
+  for (double& x : u) x /= nu;
+  const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  for (int k = 0; k < 3; ++k) v[k] -= uv * u[k];
+  const double nv = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(nv > 0.25 * nv0)) return false;
+  for (double& x : v) x /= nv;
+  const double w[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+  p[0] = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+  p[1] = d[0] * v[0] + d[1] * v[1] + d[2] * v[2];
+  p[2] = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
+  return true;
+}
+
+double quantile_of(std::vector<double>& v, double q) {
+  const size_t at = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
+  std::nth_element(v.begin(), v.begin() + at, v.end());
+  return v[at];
+}
+
+// The neighbours judged by: those whose distance to the marker changes least
+// over W frames (the 90th percentile over the trial: a marker on another
+// segment changes it whenever the joint moves, and one relocation changes it
+// in a few of those pairs only).
+// Distances, not a position in the neighbours' frame: three markers on a
+// segment are often nearly in line (a thigh's), and such a frame turns with
+// their noise.
+constexpr double kJudgeQuantile = 0.9;
+constexpr int kJudges = 3;
+
+}  // namespace
+
+// Once per fill, its loops a few passes over the gapped markers' frames:
+// kept small in the wasm build (cold.h).
+GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps, int target_frames,
+                                   FillChecks* c) {
+  const int frames = std::min(target_frames, static_cast<int>(t.num_frames()));
+  const int markers = static_cast<int>(t.num_markers());
+  const double mm = mm_per_unit(t.units);
+  // The window: a tenth of a second (5 to 30 frames).
+  const int W = t.rate > 0 ? std::clamp(static_cast<int>(std::lround(0.1 * t.rate)), 5, 30) : 10;
+  const int need = (W + 1) / 2;
+  const int stride = std::max(1, frames / 2000);
+  size_t i = 0;
+  while (i < gaps.size()) {
+    const int m = gaps[i].marker;
+    size_t j = i;
+    bool any = false;
+    for (; j < gaps.size() && gaps[j].marker == m; ++j)
+      any = any || (gaps[j].start > 0 && gaps[j].end < frames - 1);
+    const size_t first_gap = i, end_gap = j;
+    i = j;
+    if (!any || frames < 4 * W) continue;
+    heartbeat();
+    std::vector<std::pair<double, int>> still;
+    std::vector<double> changes;
+    for (int n = 0; n < markers; ++n) {
+      if (n == m) continue;
+      changes.clear();
+      for (int f = W; f < frames; f += stride) {
+        if (t.missing(f, m) || t.missing(f, n) || t.missing(f - W, m) || t.missing(f - W, n))
+          continue;
+        changes.push_back(std::fabs(distance(t, f, m, n) - distance(t, f - W, m, n)));
+      }
+      if (static_cast<int>(changes.size()) >= kRigidSamples)
+        still.push_back({quantile_of(changes, kJudgeQuantile), n});
+    }
+    if (still.size() < static_cast<size_t>(kJudges)) continue;
+    // The kJudges stillest, stillest first (ties: the lower index).
+    int judge[kJudges];
+    for (int k = 0; k < kJudges; ++k) {
+      size_t best = k;
+      for (size_t q = k + 1; q < still.size(); ++q)
+        if (still[q] < still[best]) best = q;
+      std::swap(still[k], still[best]);
+      judge[k] = still[k].second;
+    }
+    // The distances, every frame, as prefix sums: window means in O(1).
+    constexpr int kCols = kJudges + 1;
+    std::vector<double> sum(static_cast<size_t>(kCols) * (frames + 1), 0.0);
+    for (int f = 0; f < frames; ++f) {
+      bool ok = !t.missing(f, m);
+      for (int k = 0; k < kJudges && ok; ++k) ok = !t.missing(f, judge[k]);
+      for (int k = 0; k < kJudges; ++k)
+        sum[kCols * (f + 1) + k] = sum[kCols * f + k] + (ok ? distance(t, f, m, judge[k]) : 0.0);
+      sum[kCols * (f + 1) + kJudges] = sum[kCols * f + kJudges] + (ok ? 1 : 0);
+    }
+    auto mean_of = [&](int from, int to, int least, double out[kJudges]) {  // frames [from, to]
+      if (from < 0 || to >= frames || to < from) return false;
+      const double n = sum[kCols * (to + 1) + kJudges] - sum[kCols * from + kJudges];
+      if (n < least) return false;
+      for (int k = 0; k < kJudges; ++k)
+        out[k] = (sum[kCols * (to + 1) + k] - sum[kCols * from + k]) / n;
+      return true;
+    };
+    // The marker in the judges' frame, as prefix sums, built when a gap is
+    // found: how far it moved, for the expectation (a change of distances
+    // is only a lower bound on it).
+    std::vector<double> local;
+    auto local_mean = [&](int from, int to, int least, double out[3]) {
+      if (local.empty()) {
+        local.assign(4 * (static_cast<size_t>(frames) + 1), 0.0);
+        for (int f = 0; f < frames; ++f) {
+          double p[3];
+          const bool ok = local_position(t, f, m, judge, p);
+          for (int a = 0; a < 3; ++a) local[4 * (f + 1) + a] = local[4 * f + a] + (ok ? p[a] : 0.0);
+          local[4 * (f + 1) + 3] = local[4 * f + 3] + (ok ? 1 : 0);
+        }
+      }
+      if (from < 0 || to >= frames || to < from) return false;
+      const double n = local[4 * (to + 1) + 3] - local[4 * from + 3];
+      if (n < least) return false;
+      for (int a = 0; a < 3; ++a) out[a] = (local[4 * (to + 1) + a] - local[4 * from + a]) / n;
+      return true;
+    };
+    // The spans judged, at s: the windows [s - W, s - 1] and
+    // [s + span, s + span + W - 1] around a gap (or two gaps) of `span`
+    // frames, and for an island the frames [s + offset, s + offset + length
+    // - 1] between them (length 0: none). Per judge, how far the distance
+    // changes across the span (an island: off the line between the windows);
+    // in the judges' frame (`frame`), how far the marker moves.
+    struct Shape {
+      int span = 0, offset = 0, length = 0;
+    };
+    using Changes = std::array<double, kJudges>;
+    auto change = [&](int s, const Shape& sh, bool frame, double* out) {
+      const int n = frame ? 3 : kJudges;
+      double before[kJudges], after[kJudges], mid[kJudges];
+      const auto mean = [&](int from, int to, int least, double* o) {
+        return frame ? local_mean(from, to, least, o) : mean_of(from, to, least, o);
+      };
+      if (!mean(s - W, s - 1, need, before) || !mean(s + sh.span, s + sh.span + W - 1, need, after))
+        return false;
+      if (sh.length > 0 && !mean(s + sh.offset, s + sh.offset + sh.length - 1, 1, mid)) return false;
+      const double share = (sh.offset + 0.5 * sh.length + 0.5 * W) / (sh.span + W);
+      for (int q = 0; q < n; ++q)
+        out[q] = sh.length > 0 ? mid[q] - (before[q] + share * (after[q] - before[q]))
+                               : after[q] - before[q];
+      return true;
+    };
+    // Per judge, the 95th percentile of the change over up to 200 spans
+    // elsewhere (away from the gap's own, at `own`); false with fewer than
+    // kRelocationNull.
+    auto usual_of = [&](const Shape& sh, int own, Changes* usual) {
+      std::array<std::vector<double>, kJudges> v;
+      const int lo = W, hi = frames - sh.span - W;
+      const int step = std::max(1, (hi - lo) / 200);
+      for (int s = lo; s <= hi; s += step) {
+        if (std::abs(s - own) <= W) continue;
+        double x[kJudges];
+        if (change(s, sh, false, x))
+          for (int k = 0; k < kJudges; ++k) v[k].push_back(std::fabs(x[k]));
+      }
+      if (static_cast<int>(v[0].size()) < kRelocationNull) return false;
+      for (int k = 0; k < kJudges; ++k) (*usual)[k] = quantile_of(v[k], 0.95);
+      return true;
+    };
+    // Whether marker m holds exactly one position over every measured frame
+    // of [from, to] (at least `need` of them): a value the exporter kept
+    // while the marker was hidden, not a measurement.
+    auto frozen = [&](int from, int to) {
+      from = std::max(from, 0), to = std::min(to, frames - 1);
+      int n = 0, first = -1;
+      for (int f = from; f <= to; ++f) {
+        if (t.missing(f, m)) continue;
+        if (first < 0) first = f;
+        for (int a = 0; a < 3; ++a)
+          if (t.at(f, m, a) != t.at(first, m, a)) return false;
+        ++n;
+      }
+      return n >= need;
+    };
+    // How much each distance drifts on its own beside the span [first,
+    // last]: between the window next to it and the one beyond, on each
+    // side; the larger of the two (0 where a side has no data, or holds a
+    // frozen value, whose distances drift as the segment moves on). A
+    // relocation leaves them steady; a burst of motion, which changes them
+    // across a gap too, does not.
+    auto drift_of = [&](int first, int last, Changes* drift) {
+      drift->fill(0.0);
+      double near[kJudges], far[kJudges];
+      if (!frozen(first - W, first - 1) && mean_of(first - W, first - 1, need, near) &&
+          mean_of(first - 2 * W, first - W - 1, need, far))
+        for (int k = 0; k < kJudges; ++k) (*drift)[k] = std::fabs(near[k] - far[k]);
+      if (!frozen(last + 1, last + W) && mean_of(last + 1, last + W, need, near) &&
+          mean_of(last + W + 1, last + 2 * W, need, far))
+        for (int k = 0; k < kJudges; ++k)
+          (*drift)[k] = std::max((*drift)[k], std::fabs(near[k] - far[k]));
+    };
+    // Records gap g (spanning frames first..last with the gaps it is judged
+    // with) when a judge's distance changed by over kRelocationMinMm,
+    // kRelocationFactor times its usual change, and steadily.
+    auto judge_gap = [&](const Gap& g, int first, int last, const Shape& sh, int island_start,
+                         int island_end) {
+      if (relocation_of(*c, g)) return;
+      double own[kJudges];
+      if (!change(first, sh, false, own)) return;
+      bool big = false;
+      for (double& x : own) x = std::fabs(x), big = big || x * mm > kRelocationMinMm;
+      if (!big) return;
+      Changes usual, drift;
+      if (!usual_of(sh, first, &usual)) return;
+      drift_of(first, last, &drift);
+      int which = -1;
+      double ratio = kRelocationFactor;
+      for (int k = 0; k < kJudges; ++k)
+        if (own[k] * mm > kRelocationMinMm && usual[k] * mm <= kRelocationUsualMm &&
+            own[k] > ratio * usual[k] && drift[k] * kRelocationSteady <= own[k])
+          which = k, ratio = own[k] / std::max(usual[k], 1e-12);
+      if (which < 0) return;
+      Relocation r;
+      r.marker = m, r.start = g.start, r.shift = own[which], r.usual = usual[which];
+      for (int k = 0; k < kJudges; ++k) r.frame[k] = judge[k];
+      r.worst = judge[which];
+      r.moved = r.shift;
+      double p[3];
+      if (change(first, sh, true, p)) {
+        const double by = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        if (by > r.moved) r.moved = by;
+      }
+      r.island_start = island_start, r.island_end = island_end;
+      c->relocations.push_back(r);
+    };
+    // A value frozen next to the gap: the measured frames beside it hold
+    // one exact position (a real marker's noise alone moves it) while the
+    // judges move on. The fill is anchored to where the marker was when
+    // the exporter stopped seeing it.
+    for (size_t k = first_gap; k < end_gap; ++k) {
+      const Gap& g = gaps[k];
+      for (int side = 0; side < 2; ++side) {
+        const int edge = side == 0 ? g.start - 1 : g.end + 1, step = side == 0 ? -1 : 1;
+        if (edge < 0 || edge >= frames || t.missing(edge, m)) continue;
+        int far = edge;
+        while (far + step >= 0 && far + step < frames && !t.missing(far + step, m) &&
+               t.at(far + step, m, 0) == t.at(edge, m, 0) &&
+               t.at(far + step, m, 1) == t.at(edge, m, 1) && t.at(far + step, m, 2) == t.at(edge, m, 2))
+          far += step;
+        const int run = std::abs(far - edge) + 1;
+        if (run < std::max(kFrozenFrames, need) || relocation_of(*c, g)) continue;
+        double moves = 0;
+        for (int q = 0; q < kJudges; ++q) {
+          const int n = judge[q];
+          if (t.missing(edge, n) || t.missing(far, n)) continue;
+          double e2 = 0;
+          for (int a = 0; a < 3; ++a)
+            e2 += (t.at(edge, n, a) - t.at(far, n, a)) * (t.at(edge, n, a) - t.at(far, n, a));
+          moves = std::max(moves, std::sqrt(e2));
+        }
+        if (!(moves * mm > kFrozenMovesMm)) continue;
+        Relocation r;
+        r.marker = m, r.start = g.start, r.moved = moves;
+        for (int q = 0; q < kJudges; ++q) r.frame[q] = judge[q];
+        r.frozen_start = std::min(edge, far), r.frozen_end = std::max(edge, far);
+        c->relocations.push_back(r);
+        break;
+      }
+    }
+    // A few measured frames between two gaps (too few for a window), off
+    // the line between the windows around both gaps: a ghost or a swapped
+    // label, to which both fills are anchored.
+    for (size_t k = first_gap; k + 1 < end_gap; ++k) {
+      const Gap& a = gaps[k];
+      const Gap& b = gaps[k + 1];
+      const int from = a.end + 1, to = b.start - 1, length = to - from + 1;
+      if (length < 1 || length >= need || a.start <= 0 || b.end >= frames - 1) continue;
+      const Shape sh{b.end - a.start + 1, from - a.start, length};
+      judge_gap(a, a.start, b.end, sh, from, to);
+      if (const Relocation* r = relocation_of(*c, a))
+        if (r->island_start == from && !relocation_of(*c, b)) {
+          Relocation copy = *r;
+          copy.start = b.start;
+          c->relocations.push_back(copy);
+        }
+    }
+    // The windows on both sides of a gap.
+    for (size_t k = first_gap; k < end_gap; ++k) {
+      const Gap& g = gaps[k];
+      if (g.start > 0 && g.end < frames - 1) judge_gap(g, g.start, g.end, Shape{g.length(), 0, 0}, -1, -1);
+    }
+  }
+}
+
+const Relocation* relocation_of(const FillChecks& c, const Gap& gap) {
+  for (const Relocation& r : c.relocations)
+    if (r.marker == gap.marker && r.start == gap.start) return &r;
+  return nullptr;
 }
 
 void border_jumps(const Trial& t, const FillChecks& c, const Gap& gap, double* jump_start,
@@ -287,6 +600,87 @@ std::string range_warning(const Trial& t, const Gap& gap) {
          "this gap";
 }
 
+// The warning of a gap whose marker moved on its segment (check_filled_gap).
+static GAPLESS_COLD std::string relocation_warning(const Trial& t, const Relocation& r) {
+  const double mm = mm_per_unit(t.units);
+  const std::string& name = t.markers[r.marker];
+  std::string w = name;
+  auto judges = [&](const char* between, const char* last) {
+    w += t.markers[r.frame[0]];
+    w += between;
+    w += t.markers[r.frame[1]];
+    w += last;
+    w += t.markers[r.frame[2]];
+  };
+  auto usual = [&]() {
+    w += "; elsewhere in the trial, 95th percentile ";
+    w += mm_text(r.usual * mm);
+    w += " mm)";
+  };
+  if (r.frozen_start >= 0) {
+    w += " holds one exact position in frames ";
+    w += file_frame(t, r.frozen_start);
+    w += '-';
+    w += file_frame(t, r.frozen_end);
+    w += ", next to the gap, while ";
+    judges(", ", " or ");
+    w += " moves up to ";
+    w += mm_text(r.moved * mm);
+    w += " mm: a value the exporter kept while the marker was hidden, to which this fill is "
+         "anchored";
+  } else if (r.island_start >= 0) {
+    const bool one = r.island_start == r.island_end;
+    w += one ? "'s measured frame " : "'s measured frames ";
+    w += file_frame(t, r.island_start);
+    if (!one) {
+      w += '-';
+      w += file_frame(t, r.island_end);
+    }
+    w += one ? " between two of its gaps lies " : " between two of its gaps lie ";
+    w += mm_text(r.shift * mm);
+    w += " mm off its place on its segment (its distance to ";
+    w += t.markers[r.worst];
+    w += ", against the frames around; judged by ";
+    judges(", ", " and ");
+    usual();
+    w += ": a ghost or a swapped label, to which this fill is anchored";
+  } else {
+    w += "'s distance to ";
+    w += t.markers[r.worst];
+    w += " changes by ";
+    w += mm_text(r.shift * mm);
+    w += " mm across the gap (judged by ";
+    judges(", ", " and ");
+    usual();
+    w += ": it may have come off and been stuck back, or its label moved to another marker";
+  }
+  return w;
+}
+
+// Puts relocation_warning into r.warnings at `at` (once: a review's refill
+// checks a fill that carries it already) and raises the expectation of a
+// fill that `joins` both borders (it joins two places the marker cannot both
+// have had; one that jumps at a border says so itself). Returns the warning.
+static GAPLESS_COLD std::string add_relocation_warning(const Trial& t, const Relocation& moved,
+                                                      bool joins, size_t at, GapResult& r) {
+  const double mm = mm_per_unit(t.units);
+  std::string w = relocation_warning(t, moved);
+  for (const std::string& x : r.warnings)
+    if (x.compare(0, w.size(), w) == 0) return x;
+  const double floor = moved.moved / 4;
+  if (joins && std::isfinite(r.expected_mean) && r.expected_mean < floor) {
+    r.expected_mean = floor;
+    if (!(r.expected_max >= floor)) r.expected_max = floor;
+    w += "; expected at least ";
+    w += mm_text(floor * mm);
+    w += " mm, a quarter of how far it moved (";
+    w += mm_text(moved.moved * mm);
+    w += " mm)";
+  }
+  r.warnings.insert(r.warnings.begin() + static_cast<std::ptrdiff_t>(at), w);
+  return w;
+}
+
 std::string check_filled_gap(const Trial& t, const FillChecks& c, GapResult& r,
                              std::vector<std::string>* trial_warnings) {
   const Gap& g = r.gap;
@@ -303,8 +697,10 @@ std::string check_filled_gap(const Trial& t, const FillChecks& c, GapResult& r,
   // A step into or out of the fill of more than kJumpWarning ordinary steps
   // (and over 5 mm) is a visible discontinuity.
   constexpr double kJumpWarning = 10.0;
+  bool jumped = false;
   for (double j : {r.jump_start, r.jump_end})
     if (std::isfinite(j) && j > kJumpWarning && j * c.typical_step[m] * mm > 5.0) {
+      jumped = true;
       r.warnings.push_back("the fill jumps " + format_shortest(std::round(j)) +
                            " ordinary steps at a border of the gap");
       break;
@@ -328,7 +724,15 @@ std::string check_filled_gap(const Trial& t, const FillChecks& c, GapResult& r,
                          " leaves its measured " + mm_text(worst->lo * mm) + "-" +
                          mm_text(worst->hi * mm) + " mm by up to " + mm_text(worst_excess * mm) +
                          " mm in the fill");
-  const std::string geometry = r.warnings.size() > before ? r.warnings[before] : std::string();
+  // Moved on its segment across the gap (find_relocations): the fill joins
+  // two places the marker cannot both have had.
+  // Moved on its segment across the gap (find_relocations): the fill joins
+  // two places the marker cannot both have had.
+  const Relocation* moved = relocation_of(c, g);
+  const std::string moved_warning = moved ? add_relocation_warning(t, *moved, !jumped, before, r)
+                                          : std::string();
+  const std::string geometry =
+      r.warnings.size() > before ? r.warnings[before] : moved_warning;
   // Frozen: over at least 10 frames the fill moves under a tenth of what a
   // rigid neighbour moves, and the neighbour moves more than 20 mm.
   if (g.length() >= 10 && !c.rigid[m].empty()) {

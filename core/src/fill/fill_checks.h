@@ -21,6 +21,35 @@ struct RigidNeighbour {
   double mean = 0, sd = 0, lo = 0, hi = 0;  // distance, file units
 };
 
+// A marker that sits elsewhere on its segment after a gap than before it:
+// knocked off and stuck back, or its label moved to another marker while it
+// was hidden. Its distances to three neighbours (those they change least
+// with over a tenth of a second) are averaged over a tenth of a second on
+// each side of the gap; `shift` is the largest change among them (a lower
+// bound on how far it moved), `usual` the 95th percentile of the same over
+// pairs of windows as far apart elsewhere in the trial (file units). Or (an
+// island, island_start >= 0): the few measured frames between two of its
+// gaps lie that far off the line between the windows around both, a ghost
+// or a swapped label that both fills are anchored to. A fill that joins
+// both borders cannot know when during the gap the marker moved: it is off
+// by at least a quarter of `moved` from one that moved at once.
+struct Relocation {
+  int marker = -1, start = -1;
+  double shift = 0, usual = 0;
+  // How far it moved: the shift of its position in the neighbours' frame
+  // where they span one (a change of distances only bounds it from below),
+  // at least `shift`.
+  double moved = 0;
+  int frame[3] = {-1, -1, -1};  // the three neighbours
+  int worst = -1;               // the one whose distance changed most
+  int island_start = -1, island_end = -1;
+  // Or (frozen_start >= 0): the measured frames frozen_start..frozen_end
+  // next to the gap hold one exact position while the neighbours move
+  // (`moved`: the farthest one of them goes in that time); `shift` and
+  // `usual` are not used.
+  int frozen_start = -1, frozen_end = -1;
+};
+
 struct FillChecks {
   // Per marker: the typical frame-to-frame step (median over consecutive
   // measured frames) and the measured range per axis. NaN for markers that
@@ -29,11 +58,39 @@ struct FillChecks {
   std::vector<double> lo, hi;  // markers * 3
   // Per marker: up to kRigidNeighbours rigid neighbours, most rigid first.
   std::vector<std::vector<RigidNeighbour>> rigid;
+  // The gaps whose marker moved on its segment (find_relocations).
+  std::vector<Relocation> relocations;
 };
 
 constexpr int kRigidNeighbours = 3;
 
 FillChecks fill_checks(const Trial& trial, const std::vector<int>& gapped_markers);
+
+// Fills c->relocations for the interior gaps of `gaps` in the first
+// `target_frames` frames of the unfilled `trial` (a joined training trial is
+// not looked at): a frozen value next to the gap (at least kFrozenFrames
+// and half a window of measured frames at one exact position while a judge
+// moves over kFrozenMovesMm), else a shift over kRelocationMinMm and over kRelocationFactor
+// times its usual value, for a neighbour whose usual value is at most
+// kRelocationUsualMm (one that changes its distance more is not on the
+// marker's segment: its joint moves, and a burst of motion looks like a
+// relocation). Needs at least kRelocationNull window pairs elsewhere to
+// judge by; a gap at an edge of the trial has one side only.
+constexpr int kFrozenFrames = 3;
+constexpr double kFrozenMovesMm = 2.0;
+constexpr double kRelocationMinMm = 10.0;
+constexpr double kRelocationFactor = 3.0;
+constexpr double kRelocationUsualMm = 25.0;
+// And the distance is steady beside the gap: on each side it drifts
+// between the window next to the gap and the one beyond by under
+// 1 / kRelocationSteady of the change (a burst of motion moves it; a
+// relocation does not). A side where the marker holds one exact position (a
+// value the exporter froze while it was hidden) is not asked to be steady.
+constexpr double kRelocationSteady = 3.0;
+constexpr int kRelocationNull = 20;
+void find_relocations(const Trial& trial, const std::vector<Gap>& gaps, int target_frames,
+                      FillChecks* c);
+const Relocation* relocation_of(const FillChecks& c, const Gap& gap);
 
 // The steps into and out of `gap` as written in `t` (NaN at trial edges or
 // when the marker has no typical step), in multiples of the typical step.

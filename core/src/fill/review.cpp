@@ -76,7 +76,14 @@ Result<Trial> apply_decisions(const Trial& unfilled, FillReport& report,
         std::find(refilled.begin(), refilled.end(), report.gaps[d.gap].gap.marker) ==
             refilled.end())
       refilled.push_back(report.gaps[d.gap].gap.marker);
-  const FillChecks checks = fill_checks(t, refilled);
+  FillChecks checks = fill_checks(t, refilled);
+  // The refilled markers' gaps, in the report's order (by marker, then
+  // start, as the fill found them).
+  std::vector<Gap> theirs;
+  for (const GapResult& r : report.gaps)
+    if (std::find(refilled.begin(), refilled.end(), r.gap.marker) != refilled.end())
+      theirs.push_back(r.gap);
+  find_relocations(t, theirs, static_cast<int>(t.num_frames()), &checks);
   // The fill as it was: every filled gap written from its kept fill.
   for (const GapResult& r : report.gaps) {
     if (!r.filled) continue;
