@@ -215,6 +215,17 @@ TEST(C3dRead, PointUsedThatDoesNotFitTheDataGivesWayToTheHeader) {
   EXPECT_EQ(tw.markers, expected.markers);
 }
 
+TEST(C3dRead, ARateOfZeroIsSaidToBeUnknown) {
+  // as a negative or NaN rate is (and as the text formats say it)
+  C3dSpec s = small_spec(84, true);
+  s.rate = 0;
+  const Trial t = read_ok(testing::build_c3d(s));
+  EXPECT_EQ(t.rate, 0);
+  bool said = false;
+  for (const std::string& w : t.warnings) said = said || w.find("rate unknown (0)") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(C3dRead, AFrameCountThatWrappedPast65535ReadsEveryFrame) {
   // 70 000 frames, no TRIAL fields: the header stops at 65535 and the int16
   // POINT:FRAMES wrapped to 70000 - 65536 = 4464. The file holds them all.

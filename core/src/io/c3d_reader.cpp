@@ -201,7 +201,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
                       ": neither integer (> 0) nor float (< 0) point data");
   double rate = codec.f32(bytes.data() + 20);
   if (const Parameter* p = numeric(params, "POINT", "RATE")) rate = value(p);
-  if (!std::isfinite(rate) || rate < 0) {
+  if (!std::isfinite(rate) || rate <= 0) {
     warnings.push_back("POINT:RATE is " + std::to_string(rate) + "; rate unknown (0)");
     rate = 0;
   }
