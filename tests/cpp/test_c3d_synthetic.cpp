@@ -246,6 +246,34 @@ TEST(C3dRead, AFrameCountThatWrappedPast65535ReadsEveryFrame) {
   EXPECT_TRUE(warned);
 }
 
+TEST(C3dRead, AHeaderDataStartTheFramesDoNotFitAfterGivesWayToTheParameter) {
+  // The header's word points past the parameter section, but so far that
+  // the frames do not fit after it; POINT:DATA_START is right: it is used
+  // (before, "the frames do not fit" with no word about the parameter).
+  C3dSpec s = small_spec(84, true);
+  s.frames = 100;
+  s.samples.clear();
+  for (std::size_t f = 0; f < s.frames; ++f)
+    for (std::size_t m = 0; m < 3; ++m)
+      s.samples.push_back({100.5 * (m + 1) + f, -20.0 - f, 1000.0 + 0.5 * m, 2.0});
+  const std::string good = testing::build_c3d(s);
+  const Trial expected = read_ok(good);
+  std::string b = good;
+  const std::size_t blocks = b.size() / 512;
+  const std::uint16_t start = static_cast<std::uint16_t>(b[16] & 0xFF);  // the header's, right
+  testing::put16(b, b.find("DATA_START") + 10 + 2 + 1 + 1, start, 84);    // the parameter agrees
+  testing::put16(b, 16, static_cast<std::uint16_t>(blocks), 84);          // the header: the last block
+  const Trial t = read_ok(b);
+  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
+  for (std::size_t i = 0; i < t.xyz.size(); ++i)
+    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
+                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
+        << i;
+  bool said = false;
+  for (const std::string& w : t.warnings) said = said || w.find("where they fit") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 TEST(C3dRead, DataStartParameterDisagreeingWithTheHeader) {
   const C3dSpec s = small_spec(84, true);
   const std::string good = testing::build_c3d(s);

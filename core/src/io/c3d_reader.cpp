@@ -207,6 +207,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
   }
   std::size_t data_start = codec.u16(bytes.data() + 16);
   std::string data_start_source = header_at(16) + "DATA_START";
+  std::size_t other_start = 0;  // the one of the two that was not used, when they disagree
   if (const Parameter* p = numeric(params, "POINT", "DATA_START"))
     if (value(p) >= 1 && static_cast<std::size_t>(value(p)) != data_start) {
       // Some writers leave it 0 and rely on the header. When the two
@@ -218,6 +219,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
       warnings.push_back(param_at(*p) + "POINT:DATA_START is block " + std::to_string(from_param) +
                          " but the header says block " + std::to_string(data_start) +
                          "; using the " + (header_ok ? "header's" : "parameter's"));
+      other_start = header_ok ? from_param : data_start;
       if (!header_ok) {
         data_start = from_param;
         data_start_source = param_at(*p) + "POINT:DATA_START";
@@ -281,7 +283,22 @@ Result<Trial> read_c3d(std::string_view bytes) {
   layout.data_offset = (data_start - 1) * c3d::kBlock;
   const std::uint64_t word_bytes = layout.floats ? 4 : 2;
   std::uint64_t frame_bytes = (static_cast<std::uint64_t>(layout.points) * 4 + analog) * word_bytes;
-  const std::uint64_t available = bytes.size() - layout.data_offset;
+  std::uint64_t available = bytes.size() - layout.data_offset;
+  if (other_start >= 1 && (other_start - 1) * c3d::kBlock < bytes.size() && frame_bytes > 0) {
+    // The data start used leaves too few bytes for the frames, the other
+    // one not: that one is where the data is.
+    const std::uint64_t count = header_frames > 0 ? header_frames : frames;
+    const std::uint64_t other = bytes.size() - (other_start - 1) * c3d::kBlock;
+    if (count > 0 && count > available / frame_bytes && count <= other / frame_bytes) {
+      warnings.push_back("the data start " + std::to_string(data_start) + " leaves room for " +
+                         std::to_string(available / frame_bytes) + " of the " +
+                         std::to_string(count) + " frames; using block " +
+                         std::to_string(other_start) + ", where they fit");
+      data_start = other_start;
+      layout.data_offset = (data_start - 1) * c3d::kBlock;
+      available = other;
+    }
+  }
   if (points_disagree) {
     // POINT:USED wins (the guide's rule) unless only the header's count
     // makes the header's frame range end in the file's last block: frames
