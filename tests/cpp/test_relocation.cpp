@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -203,6 +204,64 @@ TEST(Relocation, AReviewedFillCarriesTheWarningOnce) {
   EXPECT_TRUE(g.filled);
   EXPECT_EQ(with(g, "across the gap"), 1);
   EXPECT_GE(g.expected_mean, 5.0);
+}
+
+TEST(Relocation, HowFarItMovedIsNotTakenFromAFrameAcrossAJoint) {
+  // A2 and A4 never measured: A3's judges are A1, A0 and a marker of the
+  // other segment. The position in their frame turns with the joint; the
+  // expectation rests on the distance change alone then (the review of this
+  // stop: 150 mm "moved" for a 30 mm re-stick).
+  for (int length : {20, 60}) {
+    Trial t = two_segments(1200, 3);
+    for (int f = 0; f < 1200; ++f)
+      for (int a = 0; a < 3; ++a)
+        t.at(f, 2, a) = t.at(f, 4, a) = std::numeric_limits<double>::quiet_NaN();
+    restick(t, 3, 500 + length / 2, 30.0);
+    punch(t, 3, 500, 500 + length - 1);
+    FillChecks c = fill_checks(t, {3});
+    find_relocations(t, find_gaps(t), static_cast<int>(t.num_frames()), &c);
+    for (const Relocation& r : c.relocations)
+      if (r.marker == 3) EXPECT_LE(r.moved, 30.0 + 2.0) << length;
+  }
+}
+
+TEST(Relocation, AFrozenValueAtTheTrialsStartIsJudgedAloneOrWithOtherGaps) {
+  // Whether the edge gap is flagged does not depend on an unrelated gap of
+  // the same marker elsewhere (the review of this stop), and its
+  // expectation is not raised: the fill joins one border only.
+  std::vector<std::string> said[2];
+  for (int other = 0; other < 2; ++other) {
+    Trial t = two_segments(800, 7);
+    for (int f = 30; f < 50; ++f)
+      for (int a = 0; a < 3; ++a) t.at(f, 3, a) = t.at(29, 3, a);
+    for (int f = 0; f < 30; ++f)
+      for (int a = 0; a < 3; ++a) t.at(f, 3, a) = std::numeric_limits<double>::quiet_NaN();
+    if (other) punch(t, 3, 600, 605);
+    FillChecks c = fill_checks(t, {3});
+    find_relocations(t, find_gaps(t), static_cast<int>(t.num_frames()), &c);
+    const Relocation* r = relocation_of(c, Gap{3, 0, 29, true, false});
+    ASSERT_NE(r, nullptr) << other;
+    EXPECT_EQ(r->frozen_start, 30);
+    EXPECT_EQ(r->frozen_end, 49);
+    GapResult g;
+    g.gap = Gap{3, 0, 29, true, false};
+    g.filled = true;
+    g.expected_mean = 1.0;
+    Trial filled = t;
+    for (int f = 0; f < 30; ++f)
+      for (int a = 0; a < 3; ++a) filled.at(f, 3, a) = t.at(30, 3, a);
+    std::vector<std::string> trial_warnings;
+    check_filled_gap(filled, c, g, &trial_warnings);
+    EXPECT_EQ(g.expected_mean, 1.0) << "an edge gap's expectation is not raised";
+    for (const std::string& w : g.warnings)
+      if (w.find("holds one exact position") != std::string::npos) said[other].push_back(w);
+  }
+  // (the judges may differ: the other gap leaves other frames to choose them by)
+  for (int other = 0; other < 2; ++other) {
+    ASSERT_EQ(said[other].size(), 1u) << other;
+    EXPECT_EQ(said[other][0].rfind("A3 holds one exact position in frames 31-50, next to the gap", 0),
+              0u);
+  }
 }
 
 TEST(Relocation, IsJudgedOnTheTargetsFramesOnly) {

@@ -177,7 +177,7 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
   const int markers = static_cast<int>(t.num_markers());
   const double mm = mm_per_unit(t.units);
   // The window: a tenth of a second (5 to 30 frames).
-  const int W = t.rate > 0 ? std::clamp(static_cast<int>(std::lround(0.1 * t.rate)), 5, 30) : 10;
+  const int W = t.rate > 0 ? static_cast<int>(std::lround(std::clamp(0.1 * t.rate, 5.0, 30.0))) : 10;
   const int need = (W + 1) / 2;
   const int stride = std::max(1, frames / 2000);
   size_t i = 0;
@@ -186,7 +186,7 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
     size_t j = i;
     bool any = false;
     for (; j < gaps.size() && gaps[j].marker == m; ++j)
-      any = any || (gaps[j].start > 0 && gaps[j].end < frames - 1);
+      any = any || gaps[j].start < frames;  // a frozen value is judged at an edge too
     const size_t first_gap = i, end_gap = j;
     i = j;
     if (!any || frames < 4 * W) continue;
@@ -277,7 +277,7 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
                                : after[q] - before[q];
       return true;
     };
-    // Per judge, the 95th percentile of the change over up to 200 spans
+    // Per judge, the 95th percentile of the change over 200 to 400 spans
     // elsewhere (away from the gap's own, at `own`); false with fewer than
     // kRelocationNull.
     auto usual_of = [&](const Shape& sh, int own, Changes* usual) {
@@ -352,8 +352,12 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
       for (int k = 0; k < kJudges; ++k) r.frame[k] = judge[k];
       r.worst = judge[which];
       r.moved = r.shift;
+      // How far it moved, in the judges' frame: only when all three are on
+      // its segment (a frame with one across a joint turns with the joint).
+      bool one_segment = true;
+      for (int k = 0; k < kJudges; ++k) one_segment = one_segment && usual[k] * mm <= kRelocationUsualMm;
       double p[3];
-      if (change(first, sh, true, p)) {
+      if (one_segment && change(first, sh, true, p)) {
         const double by = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
         if (by > r.moved) r.moved = by;
       }
@@ -366,6 +370,7 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
     // the exporter stopped seeing it.
     for (size_t k = first_gap; k < end_gap; ++k) {
       const Gap& g = gaps[k];
+      if (g.start >= frames) continue;
       for (int side = 0; side < 2; ++side) {
         const int edge = side == 0 ? g.start - 1 : g.end + 1, step = side == 0 ? -1 : 1;
         if (edge < 0 || edge >= frames || t.missing(edge, m)) continue;
@@ -729,7 +734,8 @@ std::string check_filled_gap(const Trial& t, const FillChecks& c, GapResult& r,
   // Moved on its segment across the gap (find_relocations): the fill joins
   // two places the marker cannot both have had.
   const Relocation* moved = relocation_of(c, g);
-  const std::string moved_warning = moved ? add_relocation_warning(t, *moved, !jumped, before, r)
+  const std::string moved_warning =
+      moved ? add_relocation_warning(t, *moved, !jumped && !g.at_start && !g.at_end, before, r)
                                           : std::string();
   const std::string geometry =
       r.warnings.size() > before ? r.warnings[before] : moved_warning;

@@ -70,7 +70,9 @@ FillChecks fill_checks(const Trial& trial, const std::vector<int>& gapped_marker
 // `target_frames` frames of the unfilled `trial` (a joined training trial is
 // not looked at): a frozen value next to the gap (at least kFrozenFrames
 // and half a window of measured frames at one exact position while a judge
-// moves over kFrozenMovesMm), else a shift over kRelocationMinMm and over kRelocationFactor
+// moves over kFrozenMovesMm; judged at the trial's edges too, where no
+// expectation is raised: the fill joins one border only), else a shift over
+// kRelocationMinMm and over kRelocationFactor
 // times its usual value, for a neighbour whose usual value is at most
 // kRelocationUsualMm (one that changes its distance more is not on the
 // marker's segment: its joint moves, and a burst of motion looks like a
