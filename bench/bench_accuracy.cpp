@@ -13,6 +13,7 @@
 //  6. Faults that leave a marker where it cannot be on its segment (stuck
 //     back elsewhere, a ghost, a frozen value) around a gap
 //     (GAPLESS_BENCH_ONLY=6 runs it alone).
+//  7. The gap-free trials at lower sample rates (GAPLESS_BENCH_ONLY=7).
 // Prints markdown to stdout, writes SVGs into argv[1] (default docs/figures).
 // Every method runs with its default options: nothing is tuned to the data.
 #include <algorithm>
@@ -2420,6 +2421,134 @@ void faults_section() {
   std::printf("\n");
   std::fflush(stdout);
 }
+// ---------------------------------------------------------------- section 7
+//
+// The gap-free trials at lower sample rates (every 2nd, 4th and 8th frame
+// kept), with gaps of 0.2 s in 4 random markers each (one per marker, in the
+// trial's middle three fifths, overlapping or not as drawn): auto and the
+// model methods alone, on the samples all of them fill. Added to measure
+// what a probe found (border blending's step out of a gap errs as dt^3), not
+// tuned on. GAPLESS_BENCH_ONLY=7 runs it alone; GAPLESS_BENCH_SEEDS sets the
+// seeds (default 10).
+
+const Method kRateMethods[] = {Method::Pca, Method::Local, Method::Blend, Method::Auto};
+
+void rates_section() {
+  std::printf("## 7. Lower sample rates\n\n");
+  std::vector<Trial> trials;
+  for (const char* f : kFaultTargets) {
+    Result<Trial> t = load(f);
+    trials.push_back(t ? coordinates(*t, 0, static_cast<int>(t->num_frames())) : Trial{});
+  }
+  const char* seeds_env = std::getenv("GAPLESS_BENCH_SEEDS");
+  const unsigned seeds = seeds_env ? static_cast<unsigned>(std::max(1, std::atoi(seeds_env))) : 10;
+  struct RateCase {
+    int target = 0, step = 1;
+    unsigned seed = 0;
+  };
+  std::vector<RateCase> cases;
+  for (int t = 0; t < 4; ++t)
+    for (int step : {1, 2, 4, 8})
+      for (unsigned seed = 1; seed <= seeds; ++seed)
+        if (static_cast<int>(trials[t].num_frames()) / step >= 100) cases.push_back({t, step, seed});
+  constexpr int kMethods = 4;
+  struct RateResult {
+    std::vector<double> err[kMethods];  // per removed sample, mm
+    int filled = 0, band = 0, gaps = 0;  // auto's filled gaps, within 0.5-2x, all gaps
+  };
+  std::vector<RateResult> results(cases.size());
+  parallel_for(static_cast<int>(cases.size()), [&](int i) {
+    const RateCase& c = cases[i];
+    const Trial& full = trials[c.target];
+    const int n = static_cast<int>(full.num_frames()) / c.step;
+    Trial truth;
+    truth.markers = full.markers;
+    truth.units = full.units;
+    truth.rate = full.rate / c.step;
+    const size_t w = full.num_markers() * 3;
+    for (int f = 0; f < n; ++f)
+      truth.xyz.insert(truth.xyz.end(), full.xyz.begin() + static_cast<std::ptrdiff_t>(f * c.step * w),
+                       full.xyz.begin() + static_cast<std::ptrdiff_t>((f * c.step + 1) * w));
+    std::mt19937 rng(c.seed * 4099u + static_cast<unsigned>(c.target) * 131u + static_cast<unsigned>(c.step));
+    const int length = std::max(3, static_cast<int>(std::lround(0.2 * truth.rate)));
+    Removed removed;
+    Trial gapped = truth;
+    std::vector<Gap> gaps;
+    for (int k = 0; k < 4; ++k) {
+      const int m = static_cast<int>(rng() % static_cast<unsigned>(truth.num_markers()));
+      bool used = false;
+      for (const Gap& g : gaps) used = used || g.marker == m;
+      const int start = n / 5 + static_cast<int>(rng() % static_cast<unsigned>(std::max(1, n - 2 * (n / 5) - length)));
+      if (used) continue;
+      gapped = punch(gapped, m, start, length, &removed);
+      gaps.push_back(Gap{m, start, start + length - 1, false, false});
+    }
+    RateResult& r = results[i];
+    for (int k = 0; k < kMethods; ++k) {
+      FillOptions o = kRateMethods[k] == Method::Auto ? FillOptions{} : options_for(kRateMethods[k]);
+      FillReport report;
+      r.err[k] = errors_after_fill(truth, gapped, removed, o, &report);
+      if (kRateMethods[k] != Method::Auto) continue;
+      for (const GapResult& g : report.gaps) {
+        ++r.gaps;
+        if (!g.filled) continue;
+        double sum = 0;
+        int count = 0;
+        for (size_t q = 0; q < removed.samples.size(); ++q)
+          if (removed.samples[q].second == g.gap.marker && removed.samples[q].first >= g.gap.start &&
+              removed.samples[q].first <= g.gap.end && std::isfinite(r.err[k][q]))
+            sum += r.err[k][q], ++count;
+        if (count == 0) continue;
+        ++r.filled;
+        const double actual = sum / count, expected = g.expected_mean * mm_per_unit(truth.units);
+        r.band += actual >= 0.5 * expected && actual <= 2 * expected;
+      }
+    }
+  });
+  std::printf(
+      "The four gap-free trials with every 2nd, 4th and 8th frame kept (and as recorded), gaps "
+      "of 0.2 s (at least 3 frames) in 4 random markers each, in the trial's middle three "
+      "fifths; %u seeds per trial and rate. Mean Euclidean error (mm) on the samples every "
+      "method of the row fills; auto with its defaults, the others alone (no validation). "
+      "\"auto's filled gaps within 0.5–2×\": its actual mean within 0.5–2× its expected one.\n\n",
+      seeds);
+  std::printf("| trial | rate Hz | gaps | auto fills | pca (R2) | local | blend | auto | auto / best "
+              "of the three | auto's filled gaps within 0.5–2× |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int t = 0; t < 4; ++t)
+    for (int step : {1, 2, 4, 8}) {
+      double sum[kMethods] = {};
+      long count = 0, filled_samples = 0, removed_samples = 0;
+      int gaps = 0, filled = 0, band = 0;
+      bool any = false;
+      for (size_t i = 0; i < cases.size(); ++i) {
+        if (cases[i].target != t || cases[i].step != step) continue;
+        any = true;
+        const RateResult& r = results[i];
+        gaps += r.gaps, filled += r.filled, band += r.band;
+        for (size_t q = 0; q < r.err[0].size(); ++q) {
+          ++removed_samples;
+          filled_samples += std::isfinite(r.err[3][q]);
+          bool all = true;
+          for (int k = 0; k < kMethods; ++k) all = all && std::isfinite(r.err[k][q]);
+          if (!all) continue;
+          for (int k = 0; k < kMethods; ++k) sum[k] += r.err[k][q];
+          ++count;
+        }
+      }
+      if (!any) continue;
+      const double best = std::min({sum[0], sum[1], sum[2]});
+      auto mean = [&](int k) { return fmt(count ? sum[k] / count : kNaN); };
+      std::printf("| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s |\n", kFaultTargets[t],
+                  fmt(trials[t].rate / step, "%.0f").c_str(), gaps,
+                  fmt(removed_samples ? 100.0 * filled_samples / removed_samples : kNaN, "%.1f%%").c_str(),
+                  mean(0).c_str(), mean(1).c_str(), mean(2).c_str(), mean(3).c_str(),
+                  fmt(best > 0 ? sum[3] / best : kNaN).c_str(),
+                  fmt(filled ? 100.0 * band / filled : kNaN, "%.0f%%").c_str());
+    }
+  std::printf("\n");
+  std::fflush(stdout);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -2460,6 +2589,11 @@ int main(int argc, char** argv) {
     lap("faults");
     return 0;
   }
+  if (only == "7") {
+    rates_section();
+    lap("rates");
+    return 0;
+  }
   paper_protocol(*balance);
   lap("paper protocol");
   if (only == "paper") return 0;
@@ -2478,5 +2612,7 @@ int main(int argc, char** argv) {
   lap("short crops");
   faults_section();
   lap("faults");
+  rates_section();
+  lap("rates");
   return 0;
 }
