@@ -2109,15 +2109,22 @@ struct CropResult {
   std::vector<double> auto_err, single_err[3];  // per removed sample, mm
 };
 
-void short_crops_section() {
-  std::printf("## 5. Short crops, one marker missing for most of them\n\n");
+// The gap-free trials `names` (coordinates only; an empty trial for one
+// that cannot be read), for sections 5-7.
+template <size_t N>
+std::vector<Trial> gap_free_trials(const char* const (&names)[N]) {
   std::vector<Trial> trials;
-  for (const char* f : kCropTargets) {
+  for (const char* f : names) {
     Result<Trial> t = load(f);
     trials.push_back(t ? coordinates(*t, 0, static_cast<int>(t->num_frames())) : Trial{});
   }
-  const char* seeds_env = std::getenv("GAPLESS_BENCH_SEEDS");
-  const unsigned seeds = seeds_env ? static_cast<unsigned>(std::max(1, std::atoi(seeds_env))) : 5;
+  return trials;
+}
+
+void short_crops_section() {
+  std::printf("## 5. Short crops, one marker missing for most of them\n\n");
+  const std::vector<Trial> trials = gap_free_trials(kCropTargets);
+  const unsigned seeds = static_cast<unsigned>(std::max(1, env_int("GAPLESS_BENCH_SEEDS", 5)));
   std::vector<CropCase> cases;
   for (unsigned seed = 1; seed <= seeds; ++seed)
     for (int t = 0; t < 4; ++t) {
@@ -2258,13 +2265,8 @@ struct FaultResult {
 
 void faults_section() {
   std::printf("## 6. Markers that cannot be where they are on their segment\n\n");
-  std::vector<Trial> trials;
-  for (const char* f : kFaultTargets) {
-    Result<Trial> t = load(f);
-    trials.push_back(t ? coordinates(*t, 0, static_cast<int>(t->num_frames())) : Trial{});
-  }
-  const char* seeds_env = std::getenv("GAPLESS_BENCH_SEEDS");
-  const unsigned seeds = seeds_env ? static_cast<unsigned>(std::max(1, std::atoi(seeds_env))) : 2;
+  const std::vector<Trial> trials = gap_free_trials(kFaultTargets);
+  const unsigned seeds = static_cast<unsigned>(std::max(1, env_int("GAPLESS_BENCH_SEEDS", 2)));
   std::vector<FaultCase> cases;
   for (unsigned seed = 1; seed <= seeds; ++seed)
     for (int t = 0; t < 4; ++t) {
@@ -2435,13 +2437,8 @@ const Method kRateMethods[] = {Method::Pca, Method::Local, Method::Blend, Method
 
 void rates_section() {
   std::printf("## 7. Lower sample rates\n\n");
-  std::vector<Trial> trials;
-  for (const char* f : kFaultTargets) {
-    Result<Trial> t = load(f);
-    trials.push_back(t ? coordinates(*t, 0, static_cast<int>(t->num_frames())) : Trial{});
-  }
-  const char* seeds_env = std::getenv("GAPLESS_BENCH_SEEDS");
-  const unsigned seeds = seeds_env ? static_cast<unsigned>(std::max(1, std::atoi(seeds_env))) : 10;
+  const std::vector<Trial> trials = gap_free_trials(kFaultTargets);
+  const unsigned seeds = static_cast<unsigned>(std::max(1, env_int("GAPLESS_BENCH_SEEDS", 10)));
   struct RateCase {
     int target = 0, step = 1;
     unsigned seed = 0;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -23,6 +24,16 @@ inline std::string error_of(const std::string& bytes) {
   Result<Trial> r = read_trial(bytes);
   EXPECT_FALSE(r.ok());
   return r.ok() ? "" : r.error();
+}
+
+// Fails unless `got` holds the coordinates of `want`, equal as doubles
+// (missing where it is missing). Only the coordinates: test_qualisys.cpp's
+// expect_same_samples also compares markers, frames, times, rate and units.
+inline void expect_same_coordinates(const Trial& got, const Trial& want) {
+  ASSERT_EQ(got.xyz.size(), want.xyz.size());
+  for (std::size_t i = 0; i < got.xyz.size(); ++i)
+    ASSERT_TRUE(got.xyz[i] == want.xyz[i] || (std::isnan(got.xyz[i]) && std::isnan(want.xyz[i])))
+        << i;
 }
 
 // `t` written in its own format; a failure (and "") when it cannot be.

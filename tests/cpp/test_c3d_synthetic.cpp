@@ -19,17 +19,17 @@ namespace {
 
 using testing::C3dSpec;
 
-// 3 markers x 4 frames; marker 1 frame 1 has residual -1, marker 2 frame 2
-// is all zeros (missing either way). Values are multiples of 0.5 so int16
+// 3 markers x 4 frames (or `frames`); marker 1 frame 1 has residual -1,
+// marker 2 frame 2 is all zeros (missing either way). Values are multiples of 0.5 so int16
 // files at scale 0.5 hold them exactly.
-C3dSpec small_spec(int processor, bool floats) {
+C3dSpec small_spec(int processor, bool floats, std::size_t frames = 4) {
   C3dSpec s;
   s.processor = processor;
   s.scale = floats ? -0.5f : 0.5f;
   s.rate = 120.5f;
   s.units.assign("mm\0\0", 4);
   s.labels = {"LASI", "RASI  ", "SACR"};
-  s.frames = 4;
+  s.frames = frames;
   s.analog_words = 3;
   for (std::size_t f = 0; f < s.frames; ++f)
     for (std::size_t m = 0; m < 3; ++m)
@@ -168,11 +168,7 @@ TEST(C3dRead, FramesBelowTheHeaderRangeReadTheHeaderRange) {
   s.frames_param = 2;
   const Trial t = read_ok(testing::build_c3d(s));
   EXPECT_EQ(t.num_frames(), 4u);
-  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
-  for (std::size_t i = 0; i < t.xyz.size(); ++i)
-    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
-                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
-        << i;
+  expect_same_coordinates(t, expected);
   bool warned = false;
   for (const std::string& w : t.warnings)
     warned = warned || w.find("POINT:FRAMES is 2 but the header's frame range holds 4") !=
@@ -184,12 +180,7 @@ TEST(C3dRead, PointUsedThatDoesNotFitTheDataGivesWayToTheHeader) {
   // 3 points in the header and the data, POINT:USED 2: frames of 2 points
   // would read every frame past the first from the wrong bytes. Only the
   // header's count makes the 100 frames fill the data section: it is used.
-  C3dSpec s = small_spec(84, true);
-  s.frames = 100;
-  s.samples.clear();
-  for (std::size_t f = 0; f < s.frames; ++f)
-    for (std::size_t m = 0; m < 3; ++m)
-      s.samples.push_back({100.5 * (m + 1) + f, -20.0 - f, 1000.0 + 0.5 * m, f == 50 ? -1.0 : 2.0});
+  C3dSpec s = small_spec(84, true, 100);
   const std::string good = testing::build_c3d(s);
   const Trial expected = read_ok(good);
   std::string b = good;
@@ -198,11 +189,7 @@ TEST(C3dRead, PointUsedThatDoesNotFitTheDataGivesWayToTheHeader) {
   testing::put16(b, used + 4 + 2 + 1 + 1, 2, 84);
   const Trial t = read_ok(b);
   EXPECT_EQ(t.markers, expected.markers);
-  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
-  for (std::size_t i = 0; i < t.xyz.size(); ++i)
-    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
-                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
-        << i;
+  expect_same_coordinates(t, expected);
   bool warned = false;
   for (const std::string& w : t.warnings)
     warned = warned || w.find("POINT:USED is 2 but the header says 3 points; using the header's") !=
@@ -250,12 +237,7 @@ TEST(C3dRead, AHeaderDataStartTheFramesDoNotFitAfterGivesWayToTheParameter) {
   // The header's word points past the parameter section, but so far that
   // the frames do not fit after it; POINT:DATA_START is right: it is used
   // (before, "the frames do not fit" with no word about the parameter).
-  C3dSpec s = small_spec(84, true);
-  s.frames = 100;
-  s.samples.clear();
-  for (std::size_t f = 0; f < s.frames; ++f)
-    for (std::size_t m = 0; m < 3; ++m)
-      s.samples.push_back({100.5 * (m + 1) + f, -20.0 - f, 1000.0 + 0.5 * m, 2.0});
+  C3dSpec s = small_spec(84, true, 100);
   const std::string good = testing::build_c3d(s);
   const Trial expected = read_ok(good);
   std::string b = good;
@@ -264,11 +246,7 @@ TEST(C3dRead, AHeaderDataStartTheFramesDoNotFitAfterGivesWayToTheParameter) {
   testing::put16(b, b.find("DATA_START") + 10 + 2 + 1 + 1, start, 84);    // the parameter agrees
   testing::put16(b, 16, static_cast<std::uint16_t>(blocks), 84);          // the header: the last block
   const Trial t = read_ok(b);
-  ASSERT_EQ(t.xyz.size(), expected.xyz.size());
-  for (std::size_t i = 0; i < t.xyz.size(); ++i)
-    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
-                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
-        << i;
+  expect_same_coordinates(t, expected);
   bool said = false;
   for (const std::string& w : t.warnings) said = said || w.find("where they fit") != std::string::npos;
   EXPECT_TRUE(said);
@@ -283,11 +261,7 @@ TEST(C3dRead, DataStartParameterDisagreeingWithTheHeader) {
   const std::size_t value = b.find("DATA_START") + 10 + 2 + 1 + 1;
   testing::put16(b, value, 2, 84);
   const Trial t = read_ok(b);
-  EXPECT_EQ(t.xyz.size(), expected.xyz.size());
-  for (std::size_t i = 0; i < t.xyz.size(); ++i)
-    ASSERT_TRUE(t.xyz[i] == expected.xyz[i] ||
-                (std::isnan(t.xyz[i]) && std::isnan(expected.xyz[i])))
-        << i;
+  expect_same_coordinates(t, expected);
   bool warned = false;
   for (const std::string& w : t.warnings)
     warned = warned ||
@@ -311,11 +285,7 @@ TEST(C3dRead, DataStartParameterDisagreeingWithTheHeader) {
                  84);
   testing::put16(b, 16, static_cast<std::uint16_t>(data_block - 1), 84);
   const Trial u = read_ok(b);
-  ASSERT_EQ(u.xyz.size(), wide_expected.xyz.size());
-  for (std::size_t i = 0; i < u.xyz.size(); ++i)
-    ASSERT_TRUE(u.xyz[i] == wide_expected.xyz[i] ||
-                (std::isnan(u.xyz[i]) && std::isnan(wide_expected.xyz[i])))
-        << i;
+  expect_same_coordinates(u, wide_expected);
 }
 
 TEST(C3dFill, AFillBeyondTheInt16RangeStaysAGapAndTheRestIsWritten) {
@@ -403,9 +373,7 @@ TEST(C3dWrite, FreshFileReadsBackIdentically) {
   EXPECT_EQ(back.rate, t.rate);
   EXPECT_EQ(back.units, t.units);
   EXPECT_EQ(back.frame_numbers, t.frame_numbers);
-  ASSERT_EQ(back.xyz.size(), t.xyz.size());
-  for (std::size_t i = 0; i < t.xyz.size(); ++i)
-    ASSERT_TRUE(back.xyz[i] == t.xyz[i] || (std::isnan(back.xyz[i]) && std::isnan(t.xyz[i]))) << i;
+  expect_same_coordinates(back, t);
 }
 
 TEST(C3dErrors, MalformedInputNamesSectionAndByte) {

@@ -167,6 +167,31 @@ double quantile_of(std::vector<double>& v, double q) {
 constexpr double kJudgeQuantile = 0.9;
 constexpr int kJudges = 3;
 
+// Three values per frame (or none, where row(f, out) is false) as prefix
+// sums: their mean over any frames [from, to] in O(1).
+struct PrefixMeans {
+  std::vector<double> sum;  // per frame + 1: the three sums, then the count
+  template <class Row>
+  void build(int frames, const Row& row) {
+    sum.assign(4 * (static_cast<size_t>(frames) + 1), 0.0);
+    for (int f = 0; f < frames; ++f) {
+      double v[3];
+      const bool ok = row(f, v);
+      for (int a = 0; a < 3; ++a) sum[4 * (f + 1) + a] = sum[4 * f + a] + (ok ? v[a] : 0.0);
+      sum[4 * (f + 1) + 3] = sum[4 * f + 3] + (ok ? 1 : 0);
+    }
+  }
+  // False outside [0, frames) or with fewer than `least` frames that have values.
+  bool mean(int from, int to, int least, double out[3]) const {
+    if (from < 0 || to < from || 4 * (static_cast<size_t>(to) + 2) > sum.size()) return false;
+    const double n = sum[4 * (to + 1) + 3] - sum[4 * from + 3];
+    if (n < least) return false;
+    for (int a = 0; a < 3; ++a) out[a] = (sum[4 * (to + 1) + a] - sum[4 * from + a]) / n;
+    return true;
+  }
+};
+static_assert(kJudges == 3, "PrefixMeans holds three values per frame");
+
 }  // namespace
 
 // Once per fill, its loops a few passes over the gapped markers' frames:
@@ -214,43 +239,23 @@ GAPLESS_COLD void find_relocations(const Trial& t, const std::vector<Gap>& gaps,
       std::swap(still[k], still[best]);
       judge[k] = still[k].second;
     }
-    // The distances, every frame, as prefix sums: window means in O(1).
-    constexpr int kCols = kJudges + 1;
-    std::vector<double> sum(static_cast<size_t>(kCols) * (frames + 1), 0.0);
-    for (int f = 0; f < frames; ++f) {
+    // The distances to the judges, every frame; and the marker in the
+    // judges' frame, built when a gap is found: how far it moved, for the
+    // expectation (a change of distances is only a lower bound on it).
+    PrefixMeans dist, local;
+    dist.build(frames, [&](int f, double* v) {
       bool ok = !t.missing(f, m);
       for (int k = 0; k < kJudges && ok; ++k) ok = !t.missing(f, judge[k]);
-      for (int k = 0; k < kJudges; ++k)
-        sum[kCols * (f + 1) + k] = sum[kCols * f + k] + (ok ? distance(t, f, m, judge[k]) : 0.0);
-      sum[kCols * (f + 1) + kJudges] = sum[kCols * f + kJudges] + (ok ? 1 : 0);
-    }
-    auto mean_of = [&](int from, int to, int least, double out[kJudges]) {  // frames [from, to]
-      if (from < 0 || to >= frames || to < from) return false;
-      const double n = sum[kCols * (to + 1) + kJudges] - sum[kCols * from + kJudges];
-      if (n < least) return false;
-      for (int k = 0; k < kJudges; ++k)
-        out[k] = (sum[kCols * (to + 1) + k] - sum[kCols * from + k]) / n;
-      return true;
+      for (int k = 0; k < kJudges && ok; ++k) v[k] = distance(t, f, m, judge[k]);
+      return ok;
+    });
+    auto mean_of = [&](int from, int to, int least, double* out) {
+      return dist.mean(from, to, least, out);
     };
-    // The marker in the judges' frame, as prefix sums, built when a gap is
-    // found: how far it moved, for the expectation (a change of distances
-    // is only a lower bound on it).
-    std::vector<double> local;
-    auto local_mean = [&](int from, int to, int least, double out[3]) {
-      if (local.empty()) {
-        local.assign(4 * (static_cast<size_t>(frames) + 1), 0.0);
-        for (int f = 0; f < frames; ++f) {
-          double p[3];
-          const bool ok = local_position(t, f, m, judge, p);
-          for (int a = 0; a < 3; ++a) local[4 * (f + 1) + a] = local[4 * f + a] + (ok ? p[a] : 0.0);
-          local[4 * (f + 1) + 3] = local[4 * f + 3] + (ok ? 1 : 0);
-        }
-      }
-      if (from < 0 || to >= frames || to < from) return false;
-      const double n = local[4 * (to + 1) + 3] - local[4 * from + 3];
-      if (n < least) return false;
-      for (int a = 0; a < 3; ++a) out[a] = (local[4 * (to + 1) + a] - local[4 * from + a]) / n;
-      return true;
+    auto local_mean = [&](int from, int to, int least, double* out) {
+      if (local.sum.empty())
+        local.build(frames, [&](int f, double* p) { return local_position(t, f, m, judge, p); });
+      return local.mean(from, to, least, out);
     };
     // The spans judged, at s: the windows [s - W, s - 1] and
     // [s + span, s + span + W - 1] around a gap (or two gaps) of `span`
@@ -731,12 +736,10 @@ std::string check_filled_gap(const Trial& t, const FillChecks& c, GapResult& r,
                          " mm in the fill");
   // Moved on its segment across the gap (find_relocations): the fill joins
   // two places the marker cannot both have had.
-  // Moved on its segment across the gap (find_relocations): the fill joins
-  // two places the marker cannot both have had.
   const Relocation* moved = relocation_of(c, g);
   const std::string moved_warning =
       moved ? add_relocation_warning(t, *moved, !jumped && !g.at_start && !g.at_end, before, r)
-                                          : std::string();
+            : std::string();
   const std::string geometry =
       r.warnings.size() > before ? r.warnings[before] : moved_warning;
   // Frozen: over at least 10 frames the fill moves under a tenth of what a

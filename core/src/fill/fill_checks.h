@@ -66,18 +66,18 @@ constexpr int kRigidNeighbours = 3;
 
 FillChecks fill_checks(const Trial& trial, const std::vector<int>& gapped_markers);
 
-// Fills c->relocations for the interior gaps of `gaps` in the first
-// `target_frames` frames of the unfilled `trial` (a joined training trial is
-// not looked at): a frozen value next to the gap (at least kFrozenFrames
-// and half a window of measured frames at one exact position while a judge
-// moves over kFrozenMovesMm; judged at the trial's edges too, where no
-// expectation is raised: the fill joins one border only), else a shift over
-// kRelocationMinMm and over kRelocationFactor
+// Fills c->relocations for the gaps of `gaps` (by marker, then start) in the
+// first `target_frames` frames of the unfilled `trial` (a joined training
+// trial is not looked at). A frozen value next to a gap: at least
+// kFrozenFrames and half a window of measured frames at one exact position
+// while a judge moves over kFrozenMovesMm (judged at the trial's edges too,
+// where no expectation is raised: the fill joins one border only). Else, for
+// an interior gap, a shift over kRelocationMinMm and over kRelocationFactor
 // times its usual value, for a neighbour whose usual value is at most
 // kRelocationUsualMm (one that changes its distance more is not on the
 // marker's segment: its joint moves, and a burst of motion looks like a
-// relocation). Needs at least kRelocationNull window pairs elsewhere to
-// judge by; a gap at an edge of the trial has one side only.
+// relocation), with at least kRelocationNull window pairs elsewhere to judge
+// by.
 constexpr int kFrozenFrames = 3;
 constexpr double kFrozenMovesMm = 2.0;
 constexpr double kRelocationMinMm = 10.0;

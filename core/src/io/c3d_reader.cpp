@@ -236,11 +236,13 @@ Result<Trial> read_c3d(std::string_view bytes) {
       header_last >= header_first && header_last > 0 ? header_last - header_first + 1 : 0;
   double declared = static_cast<double>(header_frames);
   std::string frames_source = header_at(6) + "the frame range";
+  bool frames_from_parameter = false;
   for (const char* name : {"FRAMES", "LONG_FRAMES"})
     if (const Parameter* p = numeric(params, "POINT", name))
       if (name[0] == 'F' || value(p) > declared) {
         declared = value(p);
         frames_source = param_at(*p) + "POINT:" + name;
+        frames_from_parameter = true;
       }
   if (!(declared >= 0 && declared < 4294967296.0))
     return make_error(frames_source + " is " + std::to_string(declared) + " (not a frame count)");
@@ -282,7 +284,10 @@ Result<Trial> read_c3d(std::string_view bytes) {
   layout.points = static_cast<std::size_t>(points);
   layout.data_offset = (data_start - 1) * c3d::kBlock;
   const std::uint64_t word_bytes = layout.floats ? 4 : 2;
-  std::uint64_t frame_bytes = (static_cast<std::uint64_t>(layout.points) * 4 + analog) * word_bytes;
+  auto bytes_per_frame = [&](std::uint64_t point_count) {
+    return (point_count * 4 + analog) * word_bytes;
+  };
+  std::uint64_t frame_bytes = bytes_per_frame(layout.points);
   std::uint64_t available = bytes.size() - layout.data_offset;
   if (other_start >= 1 && (other_start - 1) * c3d::kBlock < bytes.size() && frame_bytes > 0) {
     // The data start used leaves too few bytes for the frames, the other
@@ -305,7 +310,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
     // of the wrong size would read every frame past the first from the
     // wrong bytes.
     auto ends_in_last_block = [&](std::uint64_t point_count) {
-      const std::uint64_t fb = (point_count * 4 + analog) * word_bytes;
+      const std::uint64_t fb = bytes_per_frame(point_count);
       const std::uint64_t need = header_frames * fb;
       return header_frames > 0 && fb > 0 && need <= available && available - need < c3d::kBlock;
     };
@@ -318,7 +323,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
                                    : "POINT:USED (check the markers if the file looks wrong)"));
     if (use_header) {
       layout.points = static_cast<std::size_t>(header_points);
-      frame_bytes = (static_cast<std::uint64_t>(layout.points) * 4 + analog) * word_bytes;
+      frame_bytes = bytes_per_frame(layout.points);
     }
   }
   if (frame_bytes == 0 && frames > 0)
@@ -352,7 +357,7 @@ Result<Trial> read_c3d(std::string_view bytes) {
     }
   }
   if (frames > 0 && frames < header_frames && frame_bytes > 0 && fits(header_frames) &&
-      frames_source != header_at(6) + "the frame range") {
+      frames_from_parameter) {
     // POINT:FRAMES below the header's range, which the file holds: a count
     // that wrapped past 65535 (an int16) or a writer that stopped counting.
     // Reading it would drop the last frames, and their gaps, silently.
