@@ -1,4 +1,5 @@
 // Unit tests of gaps and every fill method on generated trials.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -90,6 +91,34 @@ TEST(BlendBorders, AConstantOffsetOnAnAcceleratingMarkerIsRemovedExactly) {
     for (int a = 0; a < 3; ++a) end_fill.at(f, 0, a) = truth.at(f, 0, a) + 5.0;
   blend_borders(end, end_fill, end_gap);
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(end_fill.at(45, 0, a), truth.at(45, 0, a), 1e-9);
+}
+
+// At a low rate in a fast motion the step out of the gap misses by more than
+// a good model's offset: a marker swinging with a period of 8 frames (a
+// runner's foot at 25 Hz moves like that) has third differences of some
+// 45 mm, and the step-out misses by half of that. The blend measures that
+// miss on the measured frames beside each border and shrinks an offset
+// within twice of it: a fill 0.3 mm off stays within a millimetre (a full
+// blend put it some 20 mm off), while a fill 200 mm off still loses most of
+// its offset.
+TEST(BlendBorders, AnOffsetWithinTheStepOutsMissIsNotAppliedOneFarBeyondItIs) {
+  Trial truth = synthetic_trial(60, 2);
+  constexpr double kPi = 3.14159265358979323846;
+  for (int f = 0; f < 60; ++f)
+    for (int a = 0; a < 3; ++a) truth.at(f, 0, a) = 500 + 100 * std::sin(2 * kPi * f / 8 + a);
+  Trial measured = truth;
+  punch(measured, 0, 20, 24);
+  const Gap gap = find_gaps(measured)[0];
+  auto blended = [&](double bias) {
+    Trial fill = measured;
+    for (int f = 20; f <= 24; ++f)
+      for (int a = 0; a < 3; ++a) fill.at(f, 0, a) = truth.at(f, 0, a) + bias;
+    blend_borders(measured, fill, gap);
+    return max_error(fill, truth, 0, 20, 24);
+  };
+  EXPECT_LT(blended(0.3), 1.0);
+  const double far = blended(200.0);
+  EXPECT_LT(far, 0.25 * 200.0 * std::sqrt(3.0));
 }
 
 // What the blend reads beyond a border must be a measurement of this trial:

@@ -185,10 +185,52 @@ void blend_borders(const Trial& src, Trial& dst, const Gap& gap, BlendBounds bou
     }
     return true;
   };
+  // How far that step-out misses where the truth is known: the same offset
+  // computed on the measured side, a measured sample `x` against the one
+  // beside it stepped out by the mean of its two neighbouring steps, over
+  // the kBlendMissFrames frames next to the border (`dir`: -1 going back from
+  // the start, +1 on from the end). Its mean square is the uncertainty of the
+  // offset: at 100 Hz and up a fraction of a millimetre (noise), at a low
+  // rate in a fast motion as large as a model's offset or larger (the
+  // step-out errs as jerk * dt^3: 17 mm third differences for a runner's hip
+  // at 25 Hz). No measured frames for it: no uncertainty known, 0.
+  auto miss = [&](int b, int dir) {
+    double sum = 0;
+    int n = 0;
+    for (int j = 0; j < kBlendMissFrames; ++j) {
+      const int x = b + dir * (2 + j);  // the inner steps' frames x - dir, x - 2 dir
+      bool ok = true;
+      for (int d = -2; d <= 1; ++d) ok = ok && measured(x + d * dir);
+      if (!ok) break;
+      for (int a = 0; a < 3; ++a) {
+        const double in1 = src.at(x - dir, m, a), in2 = src.at(x - 2 * dir, m, a);
+        const double v = src.at(x, m, a), out = src.at(x + dir, m, a);
+        const double r = v - (in1 + 0.5 * ((in1 - in2) + (out - v)));
+        sum += r * r;
+      }
+      ++n;
+    }
+    return n > 0 ? sum / n : 0.0;
+  };
+  // An offset within twice its uncertainty is mostly that uncertainty: it is
+  // shrunk by (|o|^2 - kBlendMissSigmas^2 miss) / |o|^2, at least 0 (the
+  // positive-part shrinkage of a noisy estimate). On accuracy section 7,
+  // constraintTest (running) at 25 Hz: local 13.3 mm blended, 1.45 unblended,
+  // 3.35 with this; at most 0.13 mm worse than a full blend on the other
+  // trials and rates, and on section 3 (real gap patterns, 100-250 Hz)
+  // 0.04 mm better.
+  auto shrink = [&](double* o, int b, int dir) {
+    const double oo = o[0] * o[0] + o[1] * o[1] + o[2] * o[2];
+    const double k =
+        oo > 0 ? std::max(0.0, oo - kBlendMissSigmas * kBlendMissSigmas * miss(b, dir)) / oo : 0.0;
+    for (int a = 0; a < 3; ++a) o[a] *= k;
+  };
   double o0[3], o1[3];
   const bool has0 = !gap.at_start && offset(s - 1, s, s + 1, s - 2, o0);
   const bool has1 = !gap.at_end && offset(e + 1, e, e - 1, e + 2, o1);
   if (!has0 && !has1) return;
+  if (has0) shrink(o0, s - 1, -1);
+  if (has1) shrink(o1, e + 1, +1);
   const int decay = std::max(
       1, std::min(len, src.rate > 0 ? static_cast<int>(std::lround(kBlendDecaySeconds * src.rate))
                                     : 20));

@@ -59,5 +59,10 @@ BlendBounds blend_bounds(const std::vector<Gap>& gaps, std::size_t i,
                          const std::vector<int>& trial_starts);
 
 constexpr double kBlendDecaySeconds = 0.2;
+// blend_borders shrinks an offset no larger than kBlendMissSigmas times how
+// far its step-out misses on the kBlendMissFrames measured frames beside the
+// border.
+constexpr int kBlendMissFrames = 5;
+constexpr double kBlendMissSigmas = 2.0;
 
 }  // namespace gapless
