@@ -62,7 +62,9 @@ if(EMSCRIPTEN)
   # training trials (train) and finding the gaps (gaps) once per fill, as do
   # the progress (progress) and the loop over a fill's pieces (parallel):
   # optimised for size they keep the module inside its 600 KB budget (train
-  # and gaps at -Oz: 6 KB). The per-cell loops
+  # and gaps at -Oz: 6 KB; find_suspects, 3.9 KB, at the same speed in Node:
+  # balance trial pca 61.7 -> 61.4 ms, sprintbasket auto 1206 -> 855 ms,
+  # medians of 21 and 5 runs on a busy machine). The per-cell loops
   # (text_util.cpp) and the numerical work (pca_fill, donor_fill,
   # gram_cache, Eigen) stay at -O3, as do format_number.cpp's formatters
   # (every filled cell).
@@ -72,7 +74,7 @@ if(EMSCRIPTEN)
             reader_util)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/io/${f}.cpp)
   endforeach()
-  foreach(f auto fill_checks validate fill methods review train parallel)
+  foreach(f auto fill_checks validate fill methods review train parallel suspects)
     list(APPEND GAPLESS_SIZE_SOURCES ${GAPLESS_CORE}/src/fill/${f}.cpp)
   endforeach()
   foreach(f evaluate options report json gaps version progress)
