@@ -213,6 +213,55 @@ TEST(C3dRead, ARateOfZeroIsSaidToBeUnknown) {
   EXPECT_TRUE(said);
 }
 
+// A header whose last frame precedes its first holds no frame range: the
+// frames are counted by POINT:FRAMES and numbered from the first, and the
+// reader says so (it used to do so silently).
+TEST(C3dRead, AHeaderWhoseLastFramePrecedesItsFirstIsSaidToBe) {
+  C3dSpec s = small_spec(84, true);
+  s.first_frame = 500;
+  std::string bytes = testing::build_c3d(s);
+  bytes[8] = 10, bytes[9] = 0;  // last frame 10 (little-endian), before the first
+  const Trial t = read_ok(bytes);
+  const Trial plain = read_ok(testing::build_c3d(s));
+  expect_same_coordinates(t, plain);
+  EXPECT_EQ(t.frame_numbers.front(), 500);
+  bool said = false;
+  for (const std::string& w : t.warnings)
+    said = said || w.find("header: its last frame (10) precedes its first (500); frames numbered "
+                          "from 500, counted by ") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+// A float file's NaN residual is read as measured (only a negative residual
+// marks a sample invalid, and other readers keep it), and said.
+TEST(C3dRead, ANanResidualIsReadAsMeasuredAndSaidToBe) {
+  C3dSpec s = small_spec(84, true);
+  s.samples[2 * 3 + 0][3] = std::nan("");  // frame 2, LASI
+  const Trial t = read_ok(testing::build_c3d(s));
+  EXPECT_FALSE(t.missing(2, 0));
+  EXPECT_EQ(t.at(2, 0, 0), 100.5 + 2);
+  bool said = false;
+  for (const std::string& w : t.warnings)
+    said = said || w.find("1 sample(s) with finite coordinates have a residual that is not a "
+                          "number (NaN); read as measured") != std::string::npos;
+  EXPECT_TRUE(said);
+  const Trial plain = read_ok(testing::build_c3d(small_spec(84, true)));
+  for (const std::string& w : plain.warnings) EXPECT_EQ(w.find("(NaN)"), std::string::npos) << w;
+}
+
+// A C3D whose header lost its key byte is named as a damaged C3D header,
+// not as "not a text file".
+TEST(C3dRead, ADamagedKeyByteIsNamedAsADamagedC3dHeader) {
+  for (int processor : {84, 85, 86}) {
+    std::string bytes = testing::build_c3d(small_spec(processor, processor != 86));
+    bytes[1] = 0;
+    const Result<Trial> r = read_trial(bytes);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error(), "byte 2: 0x00, not the C3D key 0x50, though block 2 starts like a C3D "
+                         "parameter section: the C3D header is damaged");
+  }
+}
+
 TEST(C3dRead, AFrameCountThatWrappedPast65535ReadsEveryFrame) {
   // 70 000 frames, no TRIAL fields: the header stops at 65535 and the int16
   // POINT:FRAMES wrapped to 70000 - 65536 = 4464. The file holds them all.

@@ -128,6 +128,8 @@ TEST(CsvRead, NamesOverAxisRow) {
       "1,0,1,2,3,4,5,6,7,8,9\n";
   const Trial t = read_ok(text);
   EXPECT_EQ(t.markers, (std::vector<std::string>{"LASI", "Unnamed_2", "RASI"}));
+  EXPECT_TRUE(has_warning(t, "1 marker(s) have no name in the file, named Unnamed_N by position: "
+                             "marker(s) 2"));
   EXPECT_EQ(t.source.frame_column, 0);
   EXPECT_EQ(t.source.time_column, 1);
   EXPECT_EQ(t.at(0, 2, 2), 9);

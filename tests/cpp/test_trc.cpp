@@ -159,6 +159,9 @@ TEST(TrcRead, NoNamesAtAllLikeBtkUnnamed) {
                            "1\t0.000\t\n2\t0.002\t1\t2\t3\t\t\t\t4\t5\t6\t\n";
   const Trial t = read_ok(text);
   ASSERT_EQ(t.markers, (std::vector<std::string>{"Unnamed_1", "Unnamed_2", "Unnamed_3"}));
+  // Said, not done silently: a name the lab never gave is not its marker's.
+  EXPECT_TRUE(has_warning(t, "3 marker(s) have no name in the file, named Unnamed_N by position: "
+                             "marker(s) 1, 2, 3"));
   EXPECT_TRUE(t.missing(0, 0));
   EXPECT_TRUE(t.missing(1, 1));
   EXPECT_EQ(t.at(1, 2, 2), 6);
@@ -266,6 +269,11 @@ TEST(TrcErrors, MessagesNameLineColumnAndProblem) {
                 .find("line 4: expected the marker-name row starting with 'Frame#'"),
             std::string::npos);
   EXPECT_NE(error_of("PathFileType\t4\nfoo\nbar\nFrame#\tTime\n").find("line 2: expected the"),
+            std::string::npos);
+  // A file whose tabs became spaces is told so, not that its keys are missing.
+  EXPECT_NE(error_of("PathFileType 4 (X/Y/Z) x.trc\nDataRate CameraRate NumFrames NumMarkers "
+                     "Units\n100 100 1 1 mm\nFrame# Time A\n X1 Y1 Z1\n\n1 0 1 2 3\n")
+                .find("line 2: the cells are separated by spaces; TRC cells are separated by tabs"),
             std::string::npos);
   EXPECT_EQ(error_of(two_markers("1\t0\t1\t2\t3\t4\t5\tinf\n")),
             "line 7, column 8: 'inf' is infinite; a marker coordinate must be a finite number or a "

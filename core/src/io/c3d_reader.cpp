@@ -248,6 +248,11 @@ Result<Trial> read_c3d(std::string_view bytes) {
     return make_error(frames_source + " is " + std::to_string(declared) + " (not a frame count)");
   std::uint64_t frames = static_cast<std::uint64_t>(declared);
   std::uint64_t first_frame = header_first;
+  if (header_last > 0 && header_last < header_first)
+    warnings.push_back("header: its last frame (" + std::to_string(header_last) +
+                       ") precedes its first (" + std::to_string(header_first) +
+                       "); frames numbered from " + std::to_string(header_first) + ", counted by " +
+                       frames_source);
   std::uint64_t trial_start = 0, trial_end = 0;
   if (trial_field(params, bytes, codec, "ACTUAL_START_FIELD", &trial_start) &&
       trial_field(params, bytes, codec, "ACTUAL_END_FIELD", &trial_end) &&
@@ -438,12 +443,22 @@ Result<Trial> read_c3d(std::string_view bytes) {
   for (std::size_t f = 0; f < layout.frames; ++f)
     trial.frame_numbers[f] = static_cast<double>(first_frame + f);
   trial.xyz.assign(layout.frames * markers * 3, std::numeric_limits<double>::quiet_NaN());
+  // A NaN residual is neither valid nor invalid by the C3D rule (negative
+  // marks invalid); read as measured, as other readers do, and said.
+  std::size_t nan_residuals = 0;
   for (std::size_t f = 0; f < layout.frames; ++f)
     for (std::size_t m = 0; m < markers; ++m) {
+      const char* p = bytes.data() + layout.offset(f, kept[m]);
       double xyz[3];
-      if (c3d::decode_point(bytes.data() + layout.offset(f, kept[m]), layout, xyz))
-        std::copy(xyz, xyz + 3, &trial.xyz[(f * markers + m) * 3]);
+      if (!c3d::decode_point(p, layout, xyz)) continue;
+      std::copy(xyz, xyz + 3, &trial.xyz[(f * markers + m) * 3]);
+      nan_residuals += layout.floats && std::isnan(layout.codec.f32(p + 12));
     }
+  if (nan_residuals)
+    warnings.push_back(std::to_string(nan_residuals) +
+                       " sample(s) with finite coordinates have a residual that is not a number "
+                       "(NaN); read as measured (in C3D only a negative residual marks a sample "
+                       "invalid)");
 
   SourceInfo& s = trial.source;
   s.format = Format::C3d;

@@ -197,6 +197,19 @@ Result<Trial> read_any(std::string_view bytes, const ReadOptions& options) {
   std::size_t offset = 0;
   if (looks_binary(bytes, &offset)) {
     char hex[8];
+    // A C3D header whose key byte is damaged: byte 1 points at a block that
+    // starts like a C3D parameter section (its own 0x50 key, a processor
+    // type 84-86 at its byte 4).
+    const std::size_t section = (std::size_t{b0} - 1) * 512;
+    if (b0 >= 2 && section + 4 <= bytes.size() &&
+        static_cast<unsigned char>(bytes[section + 1]) == 0x50 &&
+        static_cast<unsigned char>(bytes[section + 3]) >= 84 &&
+        static_cast<unsigned char>(bytes[section + 3]) <= 86) {
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[1]));
+      return make_error("byte 2: " + std::string(hex) +
+                        ", not the C3D key 0x50, though block " + std::to_string(b0) +
+                        " starts like a C3D parameter section: the C3D header is damaged");
+    }
     std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[offset]));
     return make_error("not a text file: byte " + std::to_string(offset + 1) + " is " + hex +
                       " (expected a TRC, C3D, CSV or TSV file)");

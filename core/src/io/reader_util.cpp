@@ -42,8 +42,16 @@ void name_markers(std::vector<std::string>& names, std::vector<std::string>& war
   std::unordered_map<std::string, int> next;
   constexpr std::size_t kMaxWarnings = 20;
   std::size_t renamed = 0;
+  std::string unnamed;
+  std::size_t blank = 0;
   for (std::size_t m = 0; m < names.size(); ++m)
-    if (names[m].empty()) names[m] = "Unnamed_" + std::to_string(m + 1);
+    if (names[m].empty()) {
+      names[m] = "Unnamed_" + std::to_string(m + 1);
+      if (++blank <= kMaxWarnings) unnamed += (blank > 1 ? ", " : "") + std::to_string(m + 1);
+    }
+  if (blank)
+    warnings.push_back(std::to_string(blank) + " marker(s) have no name in the file, named " +
+                       "Unnamed_N by position: marker(s) " + unnamed + (blank > kMaxWarnings ? ", ..." : ""));
   for (std::size_t m = 0; m < names.size(); ++m) {
     if (seen.insert(names[m]).second) continue;
     int& k = next.emplace(names[m], 2).first->second;

@@ -149,10 +149,16 @@ Result<Trial> read_trc(std::string_view bytes, const ReadOptions& options) {
   text::split_cells(lines[1], delimiter, header.keys);
   text::split_cells(lines[2], delimiter, header.values);
   header.pair_non_empty();
-  if (!header.has("DataRate") && !header.has("CameraRate") && !header.has("NumFrames"))
+  if (!header.has("DataRate") && !header.has("CameraRate") && !header.has("NumFrames")) {
+    // Marker names may hold spaces, so spaces cannot stand for tabs.
+    if (tabs == 0 && commas == 0 && key_line.find("DataRate ") != std::string_view::npos)
+      return make_error(
+          "line 2: the cells are separated by spaces; TRC cells are separated by tabs (or "
+          "commas): export the file again, or replace the spaces between cells with tabs");
     return make_error(
         "line 2: expected the header keys (DataRate, CameraRate, NumFrames, "
         "NumMarkers, Units, ...)");
+  }
   trial.rate = read_rate(header, trial.warnings);
   trial.units = std::string(header.get("Units"));
   if (trial.units.empty()) {
