@@ -92,7 +92,10 @@ const std::vector<OptionSpec>& option_specs() {
       {"basis", "basis", K::Choice, "reference|invariant", "pca change of basis"},
       {"signs", "signs", K::Choice, "maxabs|aligned", "PC sign convention"},
       {"solver", "solver", K::Choice, "pca|ridge",
-       "local's reconstruction, and pca's inside blend and auto"},
+       "local's reconstruction, and pca's inside blend and auto (and alone with --pca-as-auto)"},
+      {"pca-as-auto", "pcaAsAuto", K::Switch, "",
+       "pca R2 alone as auto and blend run it: reconstructed by --solver, borders blended "
+       "(off: the published R2)"},
       {"max-expected-error", "maxExpectedErrorMm", K::Number, "",
        "auto leaves gaps expected worse than this (mm)"},
       {"accept", "accept", K::Accepted, "",
@@ -149,6 +152,7 @@ std::string set_option(FillOptions& o, const OptionSpec& spec, const OptionValue
   }
   if (spec.kind == OptionKind::Switch) {
     if (flag == "validate") o.validate = v.on;
+    if (flag == "pca-as-auto") o.pca_as_auto = v.on;
     return "";
   }
   if (spec.kind == OptionKind::Names) {
@@ -219,6 +223,7 @@ OptionValue get_option(const FillOptions& o, const OptionSpec& spec) {
   if (flag == "min-cum-sv") v.number = o.min_cum_sv;
   if (flag == "max-expected-error") v.number = o.max_expected_error_mm;
   if (flag == "validate") v.on = o.validate;
+  if (flag == "pca-as-auto") v.on = o.pca_as_auto;
   if (flag == "near") v.names = o.near;
   if (flag == "second") v.names = o.second;
   if (flag == "accept") v.accepted = o.accept;
@@ -243,6 +248,9 @@ std::string check_options(const FillOptions& o) {
     return "validation positions must be between 1 and 20";
   if ((!o.near.empty() || !o.second.empty()) && o.method != Method::Pca2013)
     return "near and second neighbours apply to method pca2013 only";
+  if (o.pca_as_auto && (o.method != Method::Pca || o.strategy != Strategy::R2))
+    return "--pca-as-auto applies to method pca, strategy r2 only (auto and blend run their pca so "
+           "anyway)";
   return "";
 }
 

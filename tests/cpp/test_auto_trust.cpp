@@ -106,6 +106,31 @@ TEST(AutoTrust, AGapOverTheOnlyMovementIsNotFilledByInterpolation) {
   EXPECT_LT(actual, std::max(3 * g.expected_mean, 2.0));
 }
 
+TEST(AutoTrust, InterpolationAloneIsJudgedInItsGapsOwnFramesToo) {
+  // The user asked for linear over the only step: it fills, and its
+  // expectation comes from the neighbours interpolated over the same frames
+  // (as auto judges it), not from the quiet frames its simulated gaps see.
+  Trial t = one_step_trial();
+  const Trial truth = t;
+  punch(t, 4, 400, 549);
+  for (Method m : {Method::Linear, Method::Spline}) {
+    Trial single = t;
+    FillOptions o;
+    o.method = m;
+    Result<FillReport> r = fill(single, o);
+    ASSERT_TRUE(r.ok());
+    const GapResult& g = r->gaps[0];
+    ASSERT_TRUE(g.filled) << g.reason;
+    const double actual = mean_error(single, truth, 4, 400, 549);
+    EXPECT_GT(actual, 30.0) << method_name(m);
+    EXPECT_GT(g.expected_mean, actual / 3) << method_name(m);
+    bool said = false;
+    for (const std::string& w : g.warnings) said |= w.find("interpolated over the same") != std::string::npos;
+    // (spline's own simulated gaps already expect more than the neighbours)
+    if (m == Method::Linear) EXPECT_TRUE(said);
+  }
+}
+
 // A smooth trial with a few sharp bursts (a foot strike, a tap): every
 // marker shakes by 30 mm at 12 Hz for 0.3 s at frames 150, 450 and 750.
 Trial bursts_trial() {
@@ -199,6 +224,69 @@ TEST(AutoTrust, EveryMethodThatFillsAloneIsACandidateWithAnEstimate) {
   const MethodScore* lin = score(g, Method::Linear);
   ASSERT_NE(lin, nullptr);
   EXPECT_NE(lin->note.find("does not fill this gap"), std::string::npos) << lin->note;
+}
+
+TEST(AutoTrust, AutosCandidatesAreTheMethodsAUserRunsAloneFillAndEstimate) {
+  // What auto weighs for a gap is what the user gets running that method
+  // alone: the same estimate, and for the candidate auto would write the
+  // same fill, bit for bit. auto's pca is pca R2 as blend runs it (ridge,
+  // borders blended), which `--method pca --pca-as-auto` runs alone.
+  struct Case {
+    int markers, seed, marker, start, end;
+  };
+  int held_pca = 0;  // held fills of pca compared
+  for (const Case& c : {Case{12, 3, 4, 200, 320}, Case{40, 9, 5, 80, 159}, Case{12, 7, 2, 0, 60}}) {
+    Trial gapped = synthetic_trial(c.end < 200 ? 160 : 600, c.markers, c.seed);
+    punch(gapped, c.marker, c.start, c.end);
+    if (c.markers == 12) punch(gapped, (c.marker + 3) % 12, c.start + 30, c.start + 50);
+    Trial t = gapped;
+    FillOptions o;
+    o.method = Method::Auto;
+    o.max_expected_error_mm = 1e-6;  // every fill held: its method and samples said
+    Result<FillReport> r = fill(t, o);
+    ASSERT_TRUE(r.ok());
+    for (const GapResult& g : r->gaps) {
+      ASSERT_FALSE(g.filled);
+      for (Method m : {Method::Pca, Method::Local, Method::Blend, Method::Rigid, Method::Pattern,
+                       Method::Spline, Method::Linear}) {
+        const MethodScore* a = score(g, m);
+        ASSERT_NE(a, nullptr) << method_name(m);
+        Trial single = gapped;
+        FillOptions so;
+        so.method = m;
+        so.pca_as_auto = m == Method::Pca;
+        Result<FillReport> sr = fill(single, so);
+        ASSERT_TRUE(sr.ok()) << method_name(m);
+        const GapResult* sg = nullptr;
+        for (const GapResult& x : sr->gaps)
+          if (x.gap.marker == g.gap.marker && x.gap.start == g.gap.start) sg = &x;
+        ASSERT_NE(sg, nullptr);
+        const MethodScore* s = score(*sg, m);
+        ASSERT_NE(s, nullptr) << method_name(m);
+        // The same simulated gaps, scored alike. auto may raise an estimate
+        // further where the better candidates' fills disagree with it (its
+        // cross-check), which a method alone has no others for; the model
+        // fills here it does not.
+        EXPECT_EQ(a->simulated, s->simulated) << method_name(m) << " at " << g.gap.start;
+        EXPECT_EQ(a->length, s->length) << method_name(m) << " at " << g.gap.start;
+        if (a->simulated > 0) {
+          EXPECT_LE(s->mean_error, a->mean_error * (1 + 1e-9))
+              << method_name(m) << " at " << g.gap.start;
+          if (m == Method::Pca || m == Method::Local || m == Method::Blend)
+            EXPECT_NEAR(a->mean_error, s->mean_error, 1e-9 * (1 + a->mean_error))
+                << method_name(m) << " at " << g.gap.start;
+        }
+        if (m != g.held_method || g.held.empty()) continue;
+        held_pca += m == Method::Pca;
+        ASSERT_TRUE(sg->filled) << method_name(m) << ": " << sg->reason;
+        for (int f = g.gap.start; f <= g.gap.end; ++f)
+          for (int k = 0; k < 3; ++k)
+            ASSERT_EQ(single.at(f, g.gap.marker, k), g.held[(f - g.gap.start) * 3 + k])
+                << method_name(m) << " alone writes what auto held, frame " << f;
+      }
+    }
+  }
+  EXPECT_GT(held_pca, 0) << "a case where auto's best is pca";
 }
 
 TEST(AutoTrust, LongGapsAreJudgedAtTheirLengthAndSaySo) {
@@ -690,6 +778,11 @@ TEST(AutoTrust, AFillThatBreaksItsSegmentExpectsAtLeastTheBreak) {
   }
   const Trial truth = t;
   punch(t, 0, 260, 340);
+  // The others miss the frame after it: none is measured through the gap's
+  // borders, so linear's estimate cannot come from interpolating them over
+  // the same frames (auto.h's proxy_error), and the segment bound is what
+  // raises it.
+  for (int n = 1; n < 6; ++n) punch(t, n, 341, 341);
   FillOptions o;
   o.method = Method::Linear;
   Result<FillReport> r = fill(t, o);

@@ -288,6 +288,17 @@ describe('fill options', () => {
       distalThreshold: 0.5,
     });
     expect(buildFillOptions('nonsense', {}, { method: 'auto' }).method).toBe('auto'); // the core's default
+    // auto's pca candidate, run alone
+    expect(buildFillOptions('pca-r2-auto', {}, PUBLISHED)).toEqual({
+      method: 'pca',
+      strategy: 'r2',
+      pcaAsAuto: true,
+      sigmaMm: 200,
+      gappedWeight: 0.02,
+      minCumSv: 0.99,
+      basis: 'reference',
+      distalThreshold: 0.5,
+    });
     expect(buildFillOptions('local', {}, PUBLISHED)).toEqual({ method: 'local' });
     expect(buildFillOptions('blend', {}, PUBLISHED)).toEqual({ method: 'blend' });
   });

@@ -46,7 +46,7 @@ enum class Signs { MaxAbsPositive, Aligned };
 //  Ridge: ridge regression of the marker's coordinates on the others', the
 //         penalty chosen by blocked cross-validation over the training frames
 //         (see pca_fill.cpp).
-// pca run alone (`--method pca`) always uses the published PCA.
+// pca run alone (`--method pca`) uses the published PCA, unless pca_as_auto.
 enum class Solver { Pca, Ridge };
 
 // The default ceiling on auto's expected mean error (see README, Methods).
@@ -61,7 +61,12 @@ struct FillOptions {
   double gapped_weight = 0.02;    // weight on the gapped marker itself
   double distal_threshold = 0.5;  // R2: relative to mean distance to all markers
   double min_cum_sv = 0.99;       // cumulative singular-value share to keep
-  Solver solver = Solver::Ridge;  // local's reconstruction (pca is always PCA)
+  Solver solver = Solver::Ridge;  // local's reconstruction, and pca's in blend and auto
+  // pca R2 alone as auto's candidate and blend's component run it: by
+  // `solver`, its borders blended. auto's "pca" is this, so that a user can
+  // run it alone and get the fill and the expectation auto weighed. Off, pca
+  // alone is the published R2 (Gløersen & Federolf 2016).
+  bool pca_as_auto = false;
   // pca2013 only:
   std::vector<std::string> near;    // nearest neighbours (weight near_weight)
   std::vector<std::string> second;  // second-nearest (weight second_weight)
@@ -73,8 +78,8 @@ struct FillOptions {
   // Auto; for the other methods only when `validate` is set.
   bool validate = true;
   // Border blending (interpolate.h) of the model-based fills that do not
-  // meet the measured samples by construction: local, and pca when chosen by
-  // auto. The published methods (pca, pca2013) run unblended.
+  // meet the measured samples by construction: local, and pca as auto runs
+  // it. The published methods (pca, pca2013) run unblended.
   bool blend = true;
   int validation_positions = 2;
   unsigned seed = 1;

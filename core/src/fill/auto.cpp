@@ -118,6 +118,14 @@ void range_penalty(std::vector<Candidate>& cs) {
 // kProxies of them; NaN when none qualifies.
 constexpr int kProxies = 3;
 
+std::string mm_text(double file_units, double mm_per) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", file_units * mm_per);
+  return buf;
+}
+
+}  // namespace
+
 double proxy_error(Method method, const Trial& original, Trial& scratch, const Gap& gap,
                    const FillOptions& opt, const DonorStats& stats) {
   if (gap.at_start || gap.at_end) return kNaN;
@@ -159,6 +167,13 @@ double proxy_error(Method method, const Trial& original, Trial& scratch, const G
   }
   return n ? sum / n : kNaN;
 }
+
+std::string proxy_warning(double expected, double mm_per) {
+  return "expected error from the nearest markers interpolated over the same frames (" +
+         mm_text(expected, mm_per) + " mm)";
+}
+
+namespace {
 
 bool rankable(const Candidate& c) { return c.filled() && c.estimated() && !c.off_body; }
 
@@ -215,12 +230,6 @@ std::pair<double, double> tempered(const std::vector<Candidate>& cs, const Candi
   const double mean =
       std::min(kTemperCap * chosen.expected, std::sqrt(chosen.expected * p->expected));
   return {mean, chosen.expected_max * (mean / chosen.expected)};
-}
-
-std::string mm_text(double file_units, double mm_per) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", file_units * mm_per);
-  return buf;
 }
 
 // The first warning of `best`'s own that holds it to kWarnedShare of the
@@ -478,11 +487,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
     // The per-candidate table and the alternatives keep each candidate's own
     // expectation; the gap's is the chosen one's, tempered.
     std::tie(r.expected_mean, r.expected_max) = tempered(cs, best);
-    if (best.proxied)
-      r.warnings.push_back(
-          "expected error from the nearest markers interpolated over the same "
-          "frames (" +
-          mm_text(best.expected, mm) + " mm)");
+    if (best.proxied) r.warnings.push_back(proxy_warning(best.expected, mm));
     if (best.segmented && best.segment * mm >= kSegmentWarnMm)
       r.warnings.push_back(segment_raise_warning(best.segment, best.segment, mm));
     if (best.ranged) r.warnings.push_back(range_raise_warning(best.expected, best.excess, mm));

@@ -12,6 +12,7 @@
 // the best candidate's fill is held in the report for an explicit accept.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "donor_fill.h"
@@ -41,6 +42,17 @@ bool model_average_first(Method best, int gap_length, double rate);
 // set in the blocks who starts, a stand-up after quiet sitting), unless that
 // fill is an interpolation checked on neighbours over the gap's own frames.
 bool unvouched(const MethodScore& score, int gap_length, double rate);
+
+// Interpolation's (linear, spline) error over `gap`'s own frames, from the
+// nearest markers measured through them, interpolated over the same frames
+// (`scratch` a copy of `original`'s coordinates, left as it was); NaN where
+// none qualifies or at a trial's end. auto raises an interpolation's
+// estimate to it, and so does a validated linear or spline run alone.
+double proxy_error(Method method, const Trial& original, Trial& scratch, const Gap& gap,
+                   const FillOptions& opt, const DonorStats& stats);
+// The warning of an expectation raised to proxy_error (`expected` in file
+// units, `mm_per` mm per file unit).
+std::string proxy_warning(double expected, double mm_per);
 
 // `checks`: fill_checks of the trial before the fill (fill.cpp computes them
 // once for auto's choice and for the checks after it).

@@ -114,6 +114,7 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
   find_relocations(trial, gaps, target_frames, &checks);
 
   std::vector<std::vector<MethodScore>> scores;
+  std::vector<double> proxy;  // per gap: a validated interpolation's proxy_error
   // A single method's progress: its validation (a step per marker and
   // candidate), then its fill (the method's own steps, scaled to one per
   // marker), on one scale. Without validation the fill's steps as they are.
@@ -127,21 +128,36 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
   const ProgressFn fill_progress =
       validated ? progress_part(progress, validation_steps, markers, total) : progress;
   // Blend is scored from the pca and local fills of the same simulated gaps,
-  // with pca as blend runs it.
+  // with pca as blend runs it; so is pca as auto runs it.
+  const bool pca_as_auto = method == Method::Pca && options.pca_as_auto;
   if (validated)
-    scores = self_validate(trial, gaps, candidates, options, stats, method == Method::Blend,
-                           validation_progress);
+    scores = self_validate(trial, gaps, candidates, options, stats,
+                           method == Method::Blend || pca_as_auto, validation_progress);
 
   if (method == Method::Auto) {
     Result<FillReport> r = fill_auto(trial, options, gaps, stats, checks, progress);
     if (!r) return r;
     report = std::move(*r);
   } else if (method == Method::Pca || method == Method::Pca2013) {
-    Result<int> r = pca_fill(trial, options, gaps, report, fill_progress);
+    // pca as auto runs it (methods.cpp's apply_method): one pass over every
+    // gapped marker by the solver, then each filled gap's borders blended.
+    Result<int> r = pca_fill(trial, options, gaps, report, fill_progress, -1,
+                             pca_as_auto ? options.solver : Solver::Pca);
     if (!r) return make_error(r.error());
     std::sort(report.gaps.begin(), report.gaps.end(), [](const GapResult& a, const GapResult& b) {
       return a.gap.marker != b.gap.marker ? a.gap.marker < b.gap.marker : a.gap.start < b.gap.start;
     });
+    // (both lists by marker, then start: one pass matches them)
+    if (pca_as_auto && options.blend)
+      for (size_t i = 0, j = 0; i < report.gaps.size(); ++i) {
+        const Gap& g = report.gaps[i].gap;
+        while (j < gaps.size() && (gaps[j].marker < g.marker ||
+                                   (gaps[j].marker == g.marker && gaps[j].start < g.start)))
+          ++j;
+        if (j < gaps.size() && gaps[j].marker == g.marker && gaps[j].start == g.start &&
+            report.gaps[i].filled)
+          blend_borders(trial, trial, gaps[j], blend_bounds(gaps, j, options.trial_starts));
+      }
   } else if (method == Method::Local || method == Method::Blend) {
     // Both write their fills once every PCA is done (blend's pca fills a
     // working copy of its own), so they read and write the trial itself.
@@ -154,9 +170,16 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
     if (fill_progress) fill_progress(markers, markers, "all gapped markers");
   } else {
     const Trial original = coordinates_only(trial);
+    // Interpolation validated alone is judged in its gap's own frames too,
+    // as auto judges it (auto.h's proxy_error), on a copy of the measured
+    // samples.
+    const bool proxied = validated && (method == Method::Linear || method == Method::Spline);
+    Trial scratch = proxied ? original : Trial{};
+    if (proxied) proxy.assign(gaps.size(), kNaN);
     int done = 0;
     for (size_t i = 0; i < gaps.size(); ++i) {
       const Gap& gap = gaps[i];
+      if (proxied) proxy[i] = proxy_error(method, original, scratch, gap, options, stats);
       report.gaps.push_back(
           result_for(gap, method, apply_method(method, original, trial, {gap}, options, stats)[0]));
       if (fill_progress && (i + 1 == gaps.size() || gaps[i + 1].marker != gap.marker))
@@ -190,6 +213,14 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
                                (s.note.empty() ? std::string("no simulated gap could be scored")
                                                : s.note));
         if (s.method == r.method && s.simulated > 0 && r.filled) {
+          // (report.gaps are in the order of gaps for these methods)
+          const double p = i < proxy.size() ? proxy[i] : kNaN;
+          if (std::isfinite(p) && static_cast<float>(p) > static_cast<float>(s.mean_error)) {
+            s.max_error = s.mean_error > 0 ? s.max_error * (p / s.mean_error) : s.max_error;
+            s.max_error = std::max(s.max_error, p);
+            s.mean_error = p;
+            r.warnings.push_back(proxy_warning(p, mm_per_unit(trial.units)));
+          }
           std::vector<double> xyz;
           for (int f = r.gap.start; f <= r.gap.end; ++f)
             for (int a = 0; a < 3; ++a) xyz.push_back(trial.at(f, r.gap.marker, a));

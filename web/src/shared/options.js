@@ -9,6 +9,13 @@
 export const METHOD_CHOICES = [
   { value: 'auto', label: 'Auto: best per gap, self-validated', method: 'auto' },
   { value: 'pca-r2', label: 'PCA, strategy R2 (Gløersen & Federolf 2016)', method: 'pca', strategy: 'r2' },
+  {
+    value: 'pca-r2-auto',
+    label: "PCA R2 as auto runs it (ridge solve, blended borders)",
+    method: 'pca',
+    strategy: 'r2',
+    pcaAsAuto: true,
+  },
   { value: 'pca-r1', label: 'PCA, strategy R1', method: 'pca', strategy: 'r1' },
   { value: 'pca2013', label: 'PCA 2013 (Federolf), chosen neighbours', method: 'pca2013' },
   { value: 'linear', label: 'Linear interpolation', method: 'linear' },
@@ -24,7 +31,7 @@ export const BASES = ['reference', 'invariant'];
 // Which parameter groups each choice shows ('validate': the optional
 // self-validation, always on for auto).
 export function parameterGroups(choice) {
-  if (choice === 'pca-r2') return ['pca', 'r2', 'validate'];
+  if (choice === 'pca-r2' || choice === 'pca-r2-auto') return ['pca', 'r2', 'validate'];
   if (choice === 'pca-r1') return ['pca', 'validate'];
   if (choice === 'pca2013') return ['pca2013', 'validate'];
   if (choice === 'auto') return [];
@@ -34,7 +41,9 @@ export function parameterGroups(choice) {
 // The choice that is the core's default method (and strategy), or null.
 export function defaultChoice(defaults = {}) {
   const { method, strategy } = defaults || {};
-  const c = METHOD_CHOICES.find((m) => m.method === method && (!m.strategy || !strategy || m.strategy === strategy));
+  const c = METHOD_CHOICES.find(
+    (m) => m.method === method && !m.pcaAsAuto && (!m.strategy || !strategy || m.strategy === strategy),
+  );
   return c ? c.value : null;
 }
 
@@ -68,6 +77,8 @@ export function buildFillOptions(choice, params = {}, defaults = {}) {
   }
   if (c.method === 'pca') {
     options.strategy = c.strategy;
+    // pca as auto weighs it for a gap (core: FillOptions::pca_as_auto)
+    if (c.pcaAsAuto) options.pcaAsAuto = true;
     set('sigmaMm', value('sigmaMm'));
     set('gappedWeight', value('gappedWeight'));
     set('minCumSv', value('minCumSv'));
