@@ -332,6 +332,36 @@ TEST(AutoTrust, AnEdgeGapKeepsItsSimulatedGapsWhenTheMarkerHasManyGaps) {
   EXPECT_EQ(inner->simulated, 1) << "the interior gaps share one position each";
 }
 
+TEST(AutoTrust, AnEdgeGapsModelFillFarPastItsSimulatedGapsIsNotExpectedToDriftLikeAnInterpolation) {
+  // The paper's protocol: a marker measured for its first second only (100
+  // of 1000 frames), missing to the end. Its simulated gaps are at most half
+  // of that; a model fill reconstructs every frame from its own posture, so
+  // its error does not grow with the gap's length as the fit over the short
+  // lengths says. The fit over the short lengths is steep here (b = 2: the
+  // longer simulated gap also learns from half the frames), and the estimate
+  // was 240x the actual error; past 4x its simulated gaps it now grows as
+  // length^0.25, and comes out at 17x (blend): still above it.
+  Trial t = synthetic_trial(1000, 12, 21);
+  const Trial truth = t;
+  punch(t, 4, 100, 999);
+  for (Method m : {Method::Blend, Method::Local}) {
+    Trial single = t;
+    FillOptions o;
+    o.method = m;
+    Result<FillReport> r = fill(single, o);
+    ASSERT_TRUE(r.ok());
+    const GapResult& g = r->gaps[0];
+    ASSERT_TRUE(g.filled) << g.reason;
+    const MethodScore* s = score(g, m);
+    ASSERT_NE(s, nullptr);
+    ASSERT_TRUE(s->extrapolated);
+    ASSERT_GT(900, 4 * s->length) << "far past its simulated gaps";
+    const double actual = mean_error(single, truth, 4, 100, 999);
+    EXPECT_LT(g.expected_mean, 25 * actual) << method_name(m);
+    EXPECT_GT(g.expected_mean, actual) << method_name(m);
+  }
+}
+
 TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {
   // A 100-frame end gap of a marker measured in 200 frames: one simulated
   // gap of 100 frames fits beside it, no second one (99 frames are left).

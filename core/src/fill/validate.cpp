@@ -434,8 +434,9 @@ namespace {
 // the error growing as length^b: b fitted (log-log least squares) over the
 // shorter lengths and bounded by error_growth (validate.h).
 // `interior`: the real gap has both sides measured (error_growth).
+// `slow_from`: kEdgeModelMinSeconds in frames (validate.h).
 MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                     bool interior) {
+                     bool interior, int slow_from) {
   MethodScore sc;
   sc.method = method;
   auto at_length = [&](int l, bool own_only, double* mean, double* max) {
@@ -505,7 +506,17 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
   if (n >= 2 && den > 1e-12) b = (n * sxy - sx * sy) / den;
   b = error_growth(b, length, longest, interior);
   const double level = (sy - b * sx) / n;
-  sc.mean_error = same_exp(level + b * same_log(static_cast<double>(length)));
+  double at = level + b * same_log(static_cast<double>(length));
+  // An edge gap's model fill (pca, local, blend) past kEdgeModelKnee times
+  // its longest simulated gap, where that one spans kEdgeModelMinSeconds or
+  // more: the error grows on at kEdgeModelFarGrowth at most (validate.h).
+  const bool model = method == Method::Pca || method == Method::Local || method == Method::Blend;
+  if (model && !interior && longest >= slow_from && length > kEdgeModelKnee * longest) {
+    const double knee = same_log(kEdgeModelKnee * longest);
+    at = level + b * knee +
+         std::min(b, kEdgeModelFarGrowth) * (same_log(static_cast<double>(length)) - knee);
+  }
+  sc.mean_error = same_exp(at);
   sc.max_error = sc.mean_error * ratio;
   sc.simulated = n;
   sc.length = longest;
@@ -525,7 +536,7 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
 // estimate halfway (in log) towards it, either way. Where either is 0 (a
 // fill exact but for rounding) the draw stands alone.
 MethodScore second_opinion(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                           MethodScore direct) {
+                           MethodScore direct, int slow_from) {
   if (direct.simulated != 1 || direct.extrapolated || direct.length != length) return direct;
   int own = 0;
   std::vector<SimScore> shorter_own;
@@ -535,7 +546,7 @@ MethodScore second_opinion(Method method, size_t gap, int length, const std::vec
     if (s.length < length) shorter_own.push_back(s);
   }
   if (own != 1 || shorter_own.empty()) return direct;
-  const MethodScore shorter = estimate(method, gap, length, shorter_own, false);
+  const MethodScore shorter = estimate(method, gap, length, shorter_own, false, slow_from);
   if (shorter.simulated == 0 || !(shorter.mean_error > 0) || !(direct.mean_error > 0))
     return direct;
   direct.mean_error = std::sqrt(direct.mean_error * shorter.mean_error);
@@ -550,16 +561,20 @@ MethodScore second_opinion(Method method, size_t gap, int length, const std::vec
 // fill has only one side to hold on to; on the others only where none of
 // those could be filled (an interior gap judged on edge gaps is judged
 // harder, never easier, than it is).
+// `rate`: the trial's frames per second (0 if unknown), for the edge gaps'
+// slower growth of a model fill's error (estimate).
 MethodScore estimate_for(Method method, size_t gap, const Gap& real,
-                         const std::vector<SimScore>& sims) {
+                         const std::vector<SimScore>& sims, double rate) {
   std::vector<SimScore> same;
   for (const SimScore& s : sims)
     if (s.side == side_of(real)) same.push_back(s);
   const bool interior = side_of(real) == 0;
-  MethodScore sc = estimate(method, gap, real.length(), same, interior);
-  if (!interior) return second_opinion(method, gap, real.length(), same, sc);
+  const int slow_from =
+      rate > 0 ? static_cast<int>(std::ceil(kEdgeModelMinSeconds * rate)) : kEdgeModelMinFrames;
+  MethodScore sc = estimate(method, gap, real.length(), same, interior, slow_from);
+  if (!interior) return second_opinion(method, gap, real.length(), same, sc, slow_from);
   if (sc.simulated > 0 || same.size() == sims.size()) return sc;
-  return estimate(method, gap, real.length(), sims, interior);
+  return estimate(method, gap, real.length(), sims, interior, slow_from);
 }
 
 }  // namespace
@@ -957,7 +972,7 @@ std::vector<std::vector<MethodScore>> self_validate(const Trial& trial,
     PerMarker& pm = per[k];
     for (size_t j = 0; j < pm.real.size(); ++j) {
       const size_t i = pm.real[j];
-      MethodScore sc = estimate_for(candidates[c], i, gaps[i], result);
+      MethodScore sc = estimate_for(candidates[c], i, gaps[i], result, trial.rate);
       if (sc.simulated > 0) {
         sc.harder = pm.harder.at(i);
         sc.mean_error *= sc.harder, sc.max_error *= sc.harder;

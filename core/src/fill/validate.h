@@ -36,6 +36,26 @@ std::vector<std::vector<MethodScore>> self_validate(
 // half-of-the-measured-frames cap, and comes out pessimistic already.)
 double error_growth(double fitted, int length, int longest, bool interior);
 
+// An edge gap's model fill (pca, local, blend: every frame reconstructed from
+// its own posture, not carried from the gap's border) far past its longest
+// simulated gap: beyond kEdgeModelKnee times that length, its error grows on
+// as length^kEdgeModelFarGrowth at most, where that simulated gap spans at
+// least kEdgeModelMinSeconds (kEdgeModelMinFrames where the file gives no
+// rate). A simulated gap of an edge gap is at most half of the marker's
+// measured frames, and the longer it is the fewer frames its model learns
+// from, so the growth fitted over its lengths mixes the gap's length with
+// the training frames the real fill has and the simulated one lacks. On
+// accuracy section 3 (seeds 1-2), blend's estimates of edge gaps extrapolated
+// 4-10x came out at a median actual / expected of 0.11, over 10x 0.07, with
+// none of their samples in gaps more than 3x + 2 mm off; the paper protocol's
+// 10 %-kept deletions (a 0.5-1 s measured start) were held at 3-9x their
+// actual error. Below kEdgeModelMinSeconds the simulated gaps say too little
+// for that: a 0.05 s one let a 147-frame pca fill through 54 mm off.
+constexpr double kEdgeModelKnee = 4.0;
+constexpr double kEdgeModelFarGrowth = 0.25;
+constexpr double kEdgeModelMinSeconds = 0.1;
+constexpr int kEdgeModelMinFrames = 10;
+
 // The warning for an estimate extrapolated from shorter simulated gaps to
 // a gap of `gap_length` frames.
 std::string extrapolation_warning(const MethodScore& score, int gap_length);
