@@ -200,7 +200,8 @@ TEST(Auto, PicksTheBestValidatedCandidateAndKeepsMeasuredSamples) {
   for (const GapResult& g : r->gaps) {
     ASSERT_TRUE(g.filled) << g.reason;
     // The chosen method is the one with the lowest expected error, or the
-    // model average (blend) when no other expects under half its error.
+    // model average (blend) when no other expects under half its error (or a
+    // model fill, local, over a donor method that does not).
     double best = 1e300, chosen = 1e300;
     Method best_method = Method::Auto;
     for (const MethodScore& s : g.expected) {
@@ -208,7 +209,9 @@ TEST(Auto, PicksTheBestValidatedCandidateAndKeepsMeasuredSamples) {
       if (s.method == g.method) chosen = s.mean_error;
     }
     if (g.method != best_method) {
-      EXPECT_EQ(g.method, Method::Blend) << "gap at " << g.gap.start;
+      const bool donor = best_method == Method::Rigid || best_method == Method::Pattern;
+      EXPECT_TRUE(g.method == Method::Blend || (donor && g.method == Method::Local))
+          << "gap at " << g.gap.start;
       EXPECT_GE(best, 0.5 * chosen) << "gap at " << g.gap.start;
     }
     // The report says auto decided it, and why: the chosen method first,
@@ -217,7 +220,7 @@ TEST(Auto, PicksTheBestValidatedCandidateAndKeepsMeasuredSamples) {
     EXPECT_EQ(g.decision_why.rfind(std::string(method_name(g.method)) + " expects ", 0), 0u)
         << g.decision_why;
     const bool kept_as_average =
-        g.decision_why.find("the model average, kept over ") != std::string::npos;
+        g.decision_why.find("a model fill, kept over ") != std::string::npos;
     EXPECT_EQ(kept_as_average, g.method != best_method) << g.decision_why;
     if (!kept_as_average)
       EXPECT_NE(g.decision_why.find("the lowest of the"), std::string::npos) << g.decision_why;

@@ -8,6 +8,7 @@
 
 #include "auto.h"
 #include "fill_checks.h"
+#include "gapless/evaluate.h"
 #include "gapless/fill.h"
 #include "gapless/io.h"
 #include "gapless/report.h"
@@ -360,6 +361,28 @@ TEST(AutoTrust, AnEdgeGapsModelFillFarPastItsSimulatedGapsIsNotExpectedToDriftLi
     EXPECT_LT(g.expected_mean, 25 * actual) << method_name(m);
     EXPECT_GT(g.expected_mean, actual) << method_name(m);
   }
+}
+
+TEST(AutoTrust, ADonorMethodMustBeatTheBestModelFillByTheMarginToBeTaken) {
+  // The balance trial (Federolf 2013), LELB deleted after 430 of 4300 frames:
+  // pattern's estimate (4.2 mm) was a little below local's (4.4), blend's
+  // bloated by its pca (17), and pattern, 3.2 mm off, was taken over local,
+  // 0.7 mm off. A donor method (rigid, pattern) now has to beat the best
+  // model fill by the model average's margin (half its estimate).
+  GAPLESS_REQUIRE_DATA(dir);
+  Result<Trial> t =
+      read_trial(testing::read_file(dir + "/federolf2013/OneLegBalancing_18seconds_noGaps.trc"));
+  ASSERT_TRUE(t.ok()) << t.error();
+  FillOptions o;
+  o.method = Method::Auto;
+  Result<Evaluation> e = evaluate_deletion(*t, "LELB", 430, o);
+  ASSERT_TRUE(e.ok()) << e.error();
+  ASSERT_EQ(e->report.gaps.size(), 1u);
+  const GapResult& g = e->report.gaps[0];
+  ASSERT_TRUE(g.filled) << g.reason;
+  EXPECT_TRUE(g.method == Method::Local || g.method == Method::Blend || g.method == Method::Pca)
+      << method_name(g.method) << ": " << g.decision_why;
+  EXPECT_LT(e->mean_euclid, 1.5);
 }
 
 TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {

@@ -93,10 +93,10 @@ describe('units, frames and the report', () => {
           alternatives: g.alternatives.map((a) => a.method),
         };
       });
-      // in mm, not metres: this smooth motion fills a 30-frame gap to a few micrometres
-      // (border blending exact for a steady acceleration), which in metres would read
-      // a thousand times less
-      expect(gap.expectedMeanMm).toBeGreaterThan(0.001);
+      // in mm, not metres: this smooth motion fills a 30-frame gap to under a micrometre
+      // (blend expects 0.0007 mm at this stop), which in
+      // metres would read a thousand times less (7e-7)
+      expect(gap.expectedMeanMm).toBeGreaterThan(0.0001);
       expect(gap.expectedMeanMm).toBeLessThan(25);
       const shown = `${gap.expectedMeanMm.toFixed(2)} mm`;
       const [row] = await gapRows(b.page);

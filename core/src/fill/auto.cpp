@@ -25,7 +25,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // expected error is below kSwitchMargin times its own: each expectation rests
 // on a few simulated gaps, so small differences are noise, and on the paper's
 // balance trial choosing on them alone picked rigid or pattern for long gaps
-// where they drift.
+// where they drift. A donor method (rigid, pattern) must beat the best model
+// fill (blend, local or pca) by the same margin: on the balance trial with
+// LELB deleted after 430 frames pattern (expected 4.2 mm, actual 3.2) won on
+// its estimate over local (4.4, actual 0.7); on accuracy section 3 (5 seeds)
+// this took the filled samples in gaps more than 3x + 2 mm off from 0.80 to
+// 0.72 %, auto's mean from 3.21 to 3.18 mm, at 43.5 -> 43.4 % filled.
 constexpr double kSwitchMargin = 0.5;
 
 // Expectations are compared at float precision (7 digits): two candidates
@@ -177,6 +182,8 @@ namespace {
 
 bool rankable(const Candidate& c) { return c.filled() && c.estimated() && !c.off_body; }
 
+bool is_model_fill(Method m) { return m == Method::Blend || m == Method::Local || m == Method::Pca; }
+
 // The model average auto prefers: blend, else pca, among the rankable
 // candidates; null if neither is.
 const Candidate* model_average(const std::vector<Candidate>& cs) {
@@ -202,6 +209,17 @@ std::vector<const Candidate*> ranked(const std::vector<Candidate>& cs, const Gap
         !(key(good.front()->expected) < key(kSwitchMargin * prior->expected)))
       std::rotate(good.begin(), it, it + 1);
   }
+  // Nor is a donor method (rigid, pattern) taken over the best model fill
+  // (blend, local, pca: the first of them in this order) unless it beats it
+  // by kSwitchMargin too.
+  if (!good.empty() &&
+      (good.front()->method == Method::Rigid || good.front()->method == Method::Pattern))
+    for (auto it = good.begin() + 1; it != good.end(); ++it)
+      if (is_model_fill((*it)->method)) {
+        if (!(key(good.front()->expected) < key(kSwitchMargin * (*it)->expected)))
+          std::rotate(good.begin(), it, it + 1);
+        break;
+      }
   return good;
 }
 
@@ -268,7 +286,7 @@ std::string choice_why(const std::vector<const Candidate*>& order, double mm) {
       std::string(method_name(best.method)) + " expects " + mm_text(best.expected, mm) + " mm";
   if (order.size() == 1) return why + ", the only validated candidate whose fill stays on the body";
   if (lowest != &best)
-    return why + ": the model average, kept over " + method_name(lowest->method) + " (" +
+    return why + ": a model fill, kept over " + method_name(lowest->method) + " (" +
            mm_text(lowest->expected, mm) +
            " mm), which does not expect under half of it: a lower estimate of one method rests "
            "on a few simulated gaps";
