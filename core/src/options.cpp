@@ -94,8 +94,7 @@ const std::vector<OptionSpec>& option_specs() {
       {"solver", "solver", K::Choice, "pca|ridge",
        "local's reconstruction, and pca's inside blend and auto (and alone with --pca-as-auto)"},
       {"pca-as-auto", "pcaAsAuto", K::Switch, "",
-       "pca R2 alone as auto and blend run it: reconstructed by --solver, borders blended "
-       "(off: the published R2)"},
+       "pca R2 alone as auto runs it (by --solver, borders blended; off: the published R2)"},
       {"max-expected-error", "maxExpectedErrorMm", K::Number, "",
        "auto leaves gaps expected worse than this (mm)"},
       {"accept", "accept", K::Accepted, "",
@@ -249,8 +248,7 @@ std::string check_options(const FillOptions& o) {
   if ((!o.near.empty() || !o.second.empty()) && o.method != Method::Pca2013)
     return "near and second neighbours apply to method pca2013 only";
   if (o.pca_as_auto && (o.method != Method::Pca || o.strategy != Strategy::R2))
-    return "--pca-as-auto applies to method pca, strategy r2 only (auto and blend run their pca so "
-           "anyway)";
+    return "--pca-as-auto applies to method pca, strategy r2 only";
   return "";
 }
 

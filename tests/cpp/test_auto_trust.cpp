@@ -107,6 +107,45 @@ TEST(AutoTrust, AGapOverTheOnlyMovementIsNotFilledByInterpolation) {
   EXPECT_LT(actual, std::max(3 * g.expected_mean, 2.0));
 }
 
+TEST(AutoTrust, PcaAsAutoIsAutosPcaCandidateBitForBitBordersBlended) {
+  // Marker 4 has a slow motion of its own, which no other marker shares: the
+  // PCA cannot reconstruct it, so its fill meets the measured samples with an
+  // offset at each border, and border blending moves it. auto's pca
+  // candidate (kept with keep_alternatives) is what `--method pca
+  // --pca-as-auto` writes, and differs from the same pca unblended.
+  Trial t = synthetic_trial(600, 12, 3);
+  for (int f = 0; f < 600; ++f) t.at(f, 4, 0) += 12.0 * std::sin(2 * M_PI * f / 450.0);
+  punch(t, 4, 200, 279);
+  punch(t, 4, 400, 439);
+  const Trial gapped = t;
+  FillOptions o;
+  o.method = Method::Auto;
+  o.keep_alternatives = true;
+  Result<FillReport> r = fill(t, o);
+  ASSERT_TRUE(r.ok());
+  FillOptions so;
+  so.method = Method::Pca;
+  so.pca_as_auto = true;
+  Trial single = gapped, unblended = gapped;
+  ASSERT_TRUE(fill(single, so).ok());
+  so.blend = false;
+  ASSERT_TRUE(fill(unblended, so).ok());
+  int compared = 0;
+  double moved = 0;
+  for (const GapResult& g : r->gaps)
+    for (const Alternative& a : g.alternatives) {
+      if (a.method != Method::Pca) continue;
+      ++compared;
+      for (int f = g.gap.start; f <= g.gap.end; ++f)
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(single.at(f, 4, k), a.xyz[(f - g.gap.start) * 3 + k]) << "frame " << f;
+          moved = std::max(moved, std::fabs(unblended.at(f, 4, k) - single.at(f, 4, k)));
+        }
+    }
+  EXPECT_EQ(compared, 2);
+  EXPECT_GT(moved, 1.0) << "the borders were blended (mm)";
+}
+
 TEST(AutoTrust, InterpolationAloneIsJudgedInItsGapsOwnFramesToo) {
   // The user asked for linear over the only step: it fills, and its
   // expectation comes from the neighbours interpolated over the same frames
@@ -383,6 +422,35 @@ TEST(AutoTrust, ADonorMethodMustBeatTheBestModelFillByTheMarginToBeTaken) {
   EXPECT_TRUE(g.method == Method::Local || g.method == Method::Blend || g.method == Method::Pca)
       << method_name(g.method) << ": " << g.decision_why;
   EXPECT_LT(e->mean_euclid, 1.5);
+}
+
+TEST(AutoTrust, TheSlowerGrowthNeedsAnEdgeGapAndSimulatedGapsOfATenthOfASecond) {
+  // The trial of the test above, twice. At 1000 Hz its 50-frame simulated
+  // gaps span 0.05 s, too little to vouch for a model fill of 900 frames:
+  // the fitted growth stands (the estimate stays above 100x the actual
+  // error; with the slower growth it would be 17x). And an interior gap of
+  // 900 frames between two measured runs of 50 keeps the interior rule (at
+  // least linear growth past 4x): above 5x its actual error (2.7x with the
+  // slower growth).
+  for (bool fast_rate : {true, false}) {
+    Trial t = synthetic_trial(1000, 12, 21);
+    if (fast_rate) t.rate = 1000;
+    const Trial truth = t;
+    const int first = fast_rate ? 100 : 50, last = fast_rate ? 999 : 949;
+    punch(t, 4, first, last);
+    for (Method m : {Method::Blend, Method::Local}) {
+      Trial single = t;
+      FillOptions o;
+      o.method = m;
+      Result<FillReport> r = fill(single, o);
+      ASSERT_TRUE(r.ok());
+      const GapResult& g = r->gaps[0];
+      ASSERT_TRUE(g.filled) << g.reason;
+      const double actual = mean_error(single, truth, 4, first, last);
+      EXPECT_GT(g.expected_mean, (fast_rate ? 100 : 5) * actual)
+          << method_name(m) << (fast_rate ? " at 1000 Hz" : " interior");
+    }
+  }
 }
 
 TEST(AutoTrust, AnEdgeGapOnOneSimulatedGapOfItsLengthGetsASecondOpinion) {

@@ -262,6 +262,28 @@ TEST(C3dRead, ADamagedKeyByteIsNamedAsADamagedC3dHeader) {
   }
 }
 
+TEST(C3dRead, AParameterSectionAtBlock9Or10Or13IsReadAsAC3d) {
+  // Byte 1 is then a tab, an LF or a CR, as a text file's could be; the
+  // block it points at starts like a C3D parameter section, and the key byte
+  // is intact: a C3D, read as one (Intel byte order: the header's word 9,
+  // the data start, is little-endian).
+  const std::string plain = testing::build_c3d(small_spec(84, true));
+  const Result<Trial> want = read_trial(plain);
+  ASSERT_TRUE(want.ok()) << want.error();
+  for (int block : {9, 10, 13}) {
+    std::string bytes = plain;
+    bytes.insert(512, std::string(static_cast<std::size_t>(block - 2) * 512, '\0'));
+    bytes[0] = static_cast<char>(block);
+    const int data_start = (static_cast<unsigned char>(bytes[16]) |
+                            static_cast<unsigned char>(bytes[17]) << 8) + block - 2;
+    bytes[16] = static_cast<char>(data_start & 0xFF);
+    bytes[17] = static_cast<char>(data_start >> 8);
+    const Result<Trial> got = read_trial(bytes);
+    ASSERT_TRUE(got.ok()) << "block " << block << ": " << got.error();
+    expect_same_coordinates(*got, *want);
+  }
+}
+
 TEST(C3dRead, AFrameCountThatWrappedPast65535ReadsEveryFrame) {
   // 70 000 frames, no TRIAL fields: the header stops at 65535 and the int16
   // POINT:FRAMES wrapped to 70000 - 65536 = 4464. The file holds them all.

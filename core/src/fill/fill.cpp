@@ -174,7 +174,7 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
     // as auto judges it (auto.h's proxy_error), on a copy of the measured
     // samples.
     const bool proxied = validated && (method == Method::Linear || method == Method::Spline);
-    Trial scratch = proxied ? original : Trial{};
+    Trial scratch = proxied ? coordinates_only(original) : Trial{};
     if (proxied) proxy.assign(gaps.size(), kNaN);
     int done = 0;
     for (size_t i = 0; i < gaps.size(); ++i) {

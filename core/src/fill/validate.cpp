@@ -436,7 +436,7 @@ namespace {
 // `interior`: the real gap has both sides measured (error_growth).
 // `slow_from`: kEdgeModelMinSeconds in frames (validate.h).
 MethodScore estimate(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                     bool interior, int slow_from) {
+                     bool interior, double slow_from) {
   MethodScore sc;
   sc.method = method;
   auto at_length = [&](int l, bool own_only, double* mean, double* max) {
@@ -536,7 +536,7 @@ MethodScore estimate(Method method, size_t gap, int length, const std::vector<Si
 // estimate halfway (in log) towards it, either way. Where either is 0 (a
 // fill exact but for rounding) the draw stands alone.
 MethodScore second_opinion(Method method, size_t gap, int length, const std::vector<SimScore>& sims,
-                           MethodScore direct, int slow_from) {
+                           MethodScore direct, double slow_from) {
   if (direct.simulated != 1 || direct.extrapolated || direct.length != length) return direct;
   int own = 0;
   std::vector<SimScore> shorter_own;
@@ -569,8 +569,8 @@ MethodScore estimate_for(Method method, size_t gap, const Gap& real,
   for (const SimScore& s : sims)
     if (s.side == side_of(real)) same.push_back(s);
   const bool interior = side_of(real) == 0;
-  const int slow_from =
-      rate > 0 ? static_cast<int>(std::ceil(kEdgeModelMinSeconds * rate)) : kEdgeModelMinFrames;
+  // (in double: a rate of any size, no overflowing cast)
+  const double slow_from = rate > 0 ? kEdgeModelMinSeconds * rate : kEdgeModelMinFrames;
   MethodScore sc = estimate(method, gap, real.length(), same, interior, slow_from);
   if (!interior) return second_opinion(method, gap, real.length(), same, sc, slow_from);
   if (sc.simulated > 0 || same.size() == sims.size()) return sc;

@@ -248,11 +248,6 @@ Result<Trial> read_c3d(std::string_view bytes) {
     return make_error(frames_source + " is " + std::to_string(declared) + " (not a frame count)");
   std::uint64_t frames = static_cast<std::uint64_t>(declared);
   std::uint64_t first_frame = header_first;
-  if (header_last > 0 && header_last < header_first)
-    warnings.push_back("header: its last frame (" + std::to_string(header_last) +
-                       ") precedes its first (" + std::to_string(header_first) +
-                       "); frames numbered from " + std::to_string(header_first) + ", counted by " +
-                       frames_source);
   std::uint64_t trial_start = 0, trial_end = 0;
   if (trial_field(params, bytes, codec, "ACTUAL_START_FIELD", &trial_start) &&
       trial_field(params, bytes, codec, "ACTUAL_END_FIELD", &trial_end) &&
@@ -261,6 +256,12 @@ Result<Trial> read_c3d(std::string_view bytes) {
     // Only needed past 65535, where the 16-bit POINT:FRAMES cannot count.
     if (trial_end - trial_start + 1 > 65535) frames = std::max(frames, trial_end - trial_start + 1);
   }
+  if (header_last > 0 && header_last < header_first)
+    warnings.push_back("header: its last frame (" + std::to_string(header_last) +
+                       ") precedes its first (" + std::to_string(header_first) +
+                       "); frames numbered from " + std::to_string(first_frame) +
+                       (frames_from_parameter ? ", counted by " + frames_source
+                                              : ", and no POINT:FRAMES counts them"));
   // Analog samples per 3D frame: the header's word 3, or ANALOG:USED times
   // the whole number of analog samples per point frame.
   const std::uint64_t header_analog = codec.u16(bytes.data() + 4);

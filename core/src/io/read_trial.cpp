@@ -205,6 +205,9 @@ Result<Trial> read_any(std::string_view bytes, const ReadOptions& options) {
         static_cast<unsigned char>(bytes[section + 1]) == 0x50 &&
         static_cast<unsigned char>(bytes[section + 3]) >= 84 &&
         static_cast<unsigned char>(bytes[section + 3]) <= 86) {
+      // Its key intact, it is a C3D whose parameters start at block 9, 10
+      // or 13 (a tab, LF or CR in byte 1, which the test above leaves to text).
+      if (static_cast<unsigned char>(bytes[1]) == 0x50) return read_c3d(bytes);
       std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned char>(bytes[1]));
       return make_error("byte 2: " + std::string(hex) +
                         ", not the C3D key 0x50, though block " + std::to_string(b0) +
