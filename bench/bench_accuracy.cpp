@@ -2566,31 +2566,23 @@ int main(int argc, char** argv) {
   // the method); GAPLESS_BENCH_ONLY=3 runs section 3 alone.
   const char* only_env = std::getenv("GAPLESS_BENCH_ONLY");
   const std::string only = only_env ? only_env : "";
-  if (only == "4") {
-    training_section();
-    lap("training");
-    return 0;
-  }
-  if (only == "3") {
-    multigap();
-    lap("multi-gap");
-    return 0;
-  }
-  if (only == "5") {
-    short_crops_section();
-    lap("short crops");
-    return 0;
-  }
-  if (only == "6") {
-    faults_section();
-    lap("faults");
-    return 0;
-  }
-  if (only == "7") {
-    rates_section();
-    lap("rates");
-    return 0;
-  }
+  // Sections 3-7, in the order of the whole run; GAPLESS_BENCH_ONLY=N runs
+  // section N alone.
+  const struct {
+    const char* only;
+    void (*run)();
+    const char* what;
+  } later[] = {{"3", multigap, "multi-gap"},
+               {"4", training_section, "training"},
+               {"5", short_crops_section, "short crops"},
+               {"6", faults_section, "faults"},
+               {"7", rates_section, "rates"}};
+  for (const auto& section : later)
+    if (only == section.only) {
+      section.run();
+      lap(section.what);
+      return 0;
+    }
   paper_protocol(*balance);
   lap("paper protocol");
   if (only == "paper") return 0;
@@ -2601,15 +2593,9 @@ int main(int argc, char** argv) {
   lap("figure 6");
   figure7(*balance, out_dir);
   lap("figure 7");
-  multigap();
-  lap("multi-gap");
-  training_section();
-  lap("training");
-  short_crops_section();
-  lap("short crops");
-  faults_section();
-  lap("faults");
-  rates_section();
-  lap("rates");
+  for (const auto& section : later) {
+    section.run();
+    lap(section.what);
+  }
   return 0;
 }

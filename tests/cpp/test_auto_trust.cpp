@@ -30,6 +30,14 @@ const MethodScore* score(const GapResult& g, Method m) {
   return nullptr;
 }
 
+// Fills `t` with method `m` alone, its other options the defaults (a single
+// method self-validates).
+Result<FillReport> fill_alone(Trial& t, Method m) {
+  FillOptions o;
+  o.method = m;
+  return fill(t, o);
+}
+
 // Scales every marker's motion about its mean by `share` (a quiet trial);
 // returns the markers' mean x and y, the axis for turn_about.
 std::pair<double, double> quieten(Trial& t, double share) {
@@ -155,9 +163,7 @@ TEST(AutoTrust, InterpolationAloneIsJudgedInItsGapsOwnFramesToo) {
   punch(t, 4, 400, 549);
   for (Method m : {Method::Linear, Method::Spline}) {
     Trial single = t;
-    FillOptions o;
-    o.method = m;
-    Result<FillReport> r = fill(single, o);
+    const Result<FillReport> r = fill_alone(single, m);
     ASSERT_TRUE(r.ok());
     const GapResult& g = r->gaps[0];
     ASSERT_TRUE(g.filled) << g.reason;
@@ -386,9 +392,7 @@ TEST(AutoTrust, AnEdgeGapsModelFillFarPastItsSimulatedGapsIsNotExpectedToDriftLi
   punch(t, 4, 100, 999);
   for (Method m : {Method::Blend, Method::Local}) {
     Trial single = t;
-    FillOptions o;
-    o.method = m;
-    Result<FillReport> r = fill(single, o);
+    const Result<FillReport> r = fill_alone(single, m);
     ASSERT_TRUE(r.ok());
     const GapResult& g = r->gaps[0];
     ASSERT_TRUE(g.filled) << g.reason;
@@ -440,9 +444,7 @@ TEST(AutoTrust, TheSlowerGrowthNeedsAnEdgeGapAndSimulatedGapsOfATenthOfASecond) 
     punch(t, 4, first, last);
     for (Method m : {Method::Blend, Method::Local}) {
       Trial single = t;
-      FillOptions o;
-      o.method = m;
-      Result<FillReport> r = fill(single, o);
+      const Result<FillReport> r = fill_alone(single, m);
       ASSERT_TRUE(r.ok());
       const GapResult& g = r->gaps[0];
       ASSERT_TRUE(g.filled) << g.reason;

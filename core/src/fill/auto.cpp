@@ -173,6 +173,14 @@ double proxy_error(Method method, const Trial& original, Trial& scratch, const G
   return n ? sum / n : kNaN;
 }
 
+bool raise_to_proxy(double proxy, double* mean, double* max) {
+  if (!(key(proxy) > key(*mean))) return false;  // (NaN: no proxy)
+  *max *= *mean > 0 ? proxy / *mean : 1.0;
+  *max = std::max(*max, proxy);
+  *mean = proxy;
+  return true;
+}
+
 std::string proxy_warning(double expected, double mm_per) {
   return "expected error from the nearest markers interpolated over the same frames (" +
          mm_text(expected, mm_per) + " mm)";
@@ -431,12 +439,7 @@ Result<FillReport> fill_auto(Trial& trial, const FillOptions& opt, const std::ve
         if (m == Method::Linear || m == Method::Spline) {
           const double p = proxy_error(m, original, scratch, gap, opt, stats);
           c.checked_in_gap = std::isfinite(p);
-          if (key(p) > key(c.expected)) {
-            c.expected_max *= c.expected > 0 ? p / c.expected : 1.0;
-            c.expected_max = std::max(c.expected_max, p);
-            c.expected = p;
-            c.proxied = true;
-          }
+          c.proxied = raise_to_proxy(p, &c.expected, &c.expected_max);
         }
       }
       if (c.filled()) {

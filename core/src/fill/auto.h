@@ -50,6 +50,10 @@ bool unvouched(const MethodScore& score, int gap_length, double rate);
 // estimate to it, and so does a validated linear or spline run alone.
 double proxy_error(Method method, const Trial& original, Trial& scratch, const Gap& gap,
                    const FillOptions& opt, const DonorStats& stats);
+// Raises an estimate (`mean`, `max`, file units) to `proxy` (proxy_error's)
+// where that is higher, at float precision as auto compares; `max` by the
+// same factor and at least to it. Whether it did.
+bool raise_to_proxy(double proxy, double* mean, double* max);
 // The warning of an expectation raised to proxy_error (`expected` in file
 // units, `mm_per` mm per file unit).
 std::string proxy_warning(double expected, double mm_per);

@@ -215,12 +215,8 @@ Result<FillReport> fill_gaps(Trial& trial, const FillOptions& options, const std
         if (s.method == r.method && s.simulated > 0 && r.filled) {
           // (report.gaps are in the order of gaps for these methods)
           const double p = i < proxy.size() ? proxy[i] : kNaN;
-          if (std::isfinite(p) && static_cast<float>(p) > static_cast<float>(s.mean_error)) {
-            s.max_error = s.mean_error > 0 ? s.max_error * (p / s.mean_error) : s.max_error;
-            s.max_error = std::max(s.max_error, p);
-            s.mean_error = p;
+          if (raise_to_proxy(p, &s.mean_error, &s.max_error))
             r.warnings.push_back(proxy_warning(p, mm_per_unit(trial.units)));
-          }
           std::vector<double> xyz;
           for (int f = r.gap.start; f <= r.gap.end; ++f)
             for (int a = 0; a < 3; ++a) xyz.push_back(trial.at(f, r.gap.marker, a));
